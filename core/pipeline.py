@@ -111,7 +111,7 @@ _PLUGINS: dict[str, Plugin] = {}
 _THREADS_LIMITED = False
 
 
-def _limit_threads() -> None:
+def limit_threads() -> None:
     """One BLAS / numba thread per worker process: the sweep's parallelism is across processes."""
     global _THREADS_LIMITED
     if _THREADS_LIMITED:
@@ -175,7 +175,7 @@ def _multiblade_view(structure: xr.Dataset) -> xr.Dataset:
 
 def execute(step: str, ctx: CaseContext, *inputs: xr.Dataset, run: int | None = None) -> xr.Dataset:
     """Run one step on this process; the record (times, host) goes in ``attrs['rotorstab_step']``."""
-    _limit_threads()
+    limit_threads()
     started, t0 = now(), time.perf_counter()
     cond = ctx.case.condition
     if step == "trim":
