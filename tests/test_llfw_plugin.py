@@ -82,3 +82,37 @@ def test_twin_simulation_perturbation(marched):
     f0 = ds["force"].sel(component="z").values
     for lo in loads:
         assert np.all(lo.force[:, -3:, 2] > f0[-3:])
+
+
+def test_shared_twin_replays_exactly(marched):
+    # Every run of an identification marches the same unperturbed twin (same wake, same times):
+    # the plugin marches it once and replays it.  The replayed loads must be bit for bit those of
+    # a twin marched afresh (the marching is deterministic), also for a caller on another time grid.
+    plugin, rotor, cond, ds = marched
+    dt = np.radians(30.0) / OMEGA
+    rot = np.zeros((2, 6, 3))
+    rot[..., 0] = np.radians(0.5)
+    moved = SectionMotion(np.zeros((2, 6, 3)), rot)
+    start = SectionMotion.zeros(2, 6)
+
+    def run(times):
+        sim = plugin.simulation(rotor, cond, start, dt)
+        return sim, [sim.advance(t, moved).force for t in times]
+
+    grid = [k * dt for k in range(1, 4)]
+    first, _ = run(grid)
+    replayed, forces = run(grid)
+    assert replayed.reference is first.reference  # shared, not marched again
+    plugin._references.clear()
+    fresh, forces_fresh = run(grid)
+    assert fresh.reference is not first.reference
+    for a, b in zip(forces, forces_fresh, strict=True):
+        np.testing.assert_array_equal(a, b)
+    # another time grid: a private twin, equal to a fresh one on that grid
+    half = [0.5 * k * dt for k in range(1, 4)]
+    other, forces_half = run(half)
+    assert other.reference is not fresh.reference
+    plugin._references.clear()
+    _, forces_half_fresh = run(half)
+    for a, b in zip(forces_half, forces_half_fresh, strict=True):
+        np.testing.assert_array_equal(a, b)

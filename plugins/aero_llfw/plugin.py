@@ -14,12 +14,13 @@ from typing import Any, ClassVar
 import numpy as np
 import xarray as xr
 from rotorstab import hookimpl
-from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
+from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.roles import AerodynamicFidelity
 from rotorstab.rotor import Rotor
 
 from .free_wake_simulation import FreeWakeSimulation, WakeSettings
 from .lifting_line import BladeGeometry, section_state
+from .reference_run import ReferenceRun, TwinSimulation, steady_loads
 from .wake import CoreModel
 
 __all__ = ["LiftingLineFreeWake", "TwinSimulation", "rotorstab_aerodynamic_fidelities"]
@@ -116,6 +117,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         super().__init__(**full)
         self._steady_cache: dict[str, tuple[xr.Dataset, dict]] = {}
         self._warm: dict[str, dict] = {}
+        self._references: dict[tuple[str, float], ReferenceRun] = {}
 
     # -- setup -------------------------------------------------------------------
     def stations(self, rotor: Rotor) -> np.ndarray:
@@ -325,7 +327,9 @@ class LiftingLineFreeWake(AerodynamicFidelity):
                    time_step: float) -> FreeWakeSimulation | TwinSimulation:
         """A time-marching simulation from the steady wake of ``motion`` (marched first if not cached).
 
-        With ``reference_subtraction`` (default) a :class:`TwinSimulation`.
+        With ``reference_subtraction`` (default) a :class:`TwinSimulation` whose
+        unperturbed twin is shared by all simulations from the same wake and
+        time step (see :mod:`rotorstab_llfw.reference_run`).
         """
         key, _ = self._keys(rotor, condition, motion)
         if key not in self._steady_cache:
@@ -336,12 +340,20 @@ class LiftingLineFreeWake(AerodynamicFidelity):
                                   bound_gamma=state["bound_gamma"])
         if not self.options["reference_subtraction"]:
             return sim
-        twin = self.new_simulation(rotor, condition, _static(start), time_step, wake=state["wake"].copy(),
-                                   bound_gamma=state["bound_gamma"])
-        shape = start.displacement.shape
-        steady = SectionLoads(np.broadcast_to(ds["force"].transpose("station", "component").values, shape),
-                              np.broadcast_to(ds["moment"].transpose("station", "component").values, shape))
-        return TwinSimulation(sim, twin, _static(start), steady)
+        static = _static(start)
+
+        def new_reference() -> ReferenceRun:
+            return ReferenceRun(self.new_simulation(rotor, condition, static, time_step, wake=state["wake"].copy(),
+                                                    bound_gamma=state["bound_gamma"]), static)
+
+        # every identification run of a case starts from this wake at this step: one twin serves them all
+        ref_key = (key, float(time_step))
+        if ref_key not in self._references:
+            self._references.clear()  # a new case: the previous case's twin is not needed again
+            self._references[ref_key] = new_reference()
+        steady = steady_loads(ds["force"].transpose("station", "component").values,
+                              ds["moment"].transpose("station", "component").values, start.displacement.shape)
+        return TwinSimulation(sim, self._references[ref_key], new_reference, steady)
 
     def _dataset(self, rotor, condition, geom, sim, force, moment, gamma, alpha, induced, cl) -> xr.Dataset:
         r = geom.stations
@@ -375,39 +387,6 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             },
             attrs={"plugin": self.name, "plugin_version": self.version},
         )
-
-
-class TwinSimulation:
-    """A perturbed free-wake simulation and its unperturbed twin (implements ``AeroSimulation``).
-
-    Both start from the same wake; the twin keeps the blades at the steady
-    deformation.  ``advance`` returns ``steady + (perturbed - twin)``: with
-    the blades at rest it is exactly the steady loads, and the perturbation
-    loads are free of the wake's own slow aperiodic motion (the two wakes
-    only part where the motion makes them part).
-
-    Attributes
-    ----------
-    perturbed, twin : FreeWakeSimulation
-        The two simulations.
-    """
-
-    def __init__(self, perturbed: FreeWakeSimulation, twin: FreeWakeSimulation, static: SectionMotion,
-                 steady: SectionLoads) -> None:
-        self.perturbed = perturbed
-        self.twin = twin
-        self.static = static
-        self.steady = steady
-
-    @property
-    def time(self) -> float:
-        return self.perturbed.time
-
-    def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
-        """Loads of all blades (rotating frames) at ``time`` (s) with the blades at ``motion``."""
-        a = self.perturbed.advance(time, motion)
-        b = self.twin.advance(time, self.static)
-        return SectionLoads(self.steady.force + a.force - b.force, self.steady.moment + a.moment - b.moment)
 
 
 def _all_blades(motion: SectionMotion, n_blade: int) -> SectionMotion:
