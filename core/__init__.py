@@ -20,6 +20,7 @@ from .roles import (
     StructuralSolver,
 )
 from .rotor import Rotor, SpanwiseTable
+from .vector_width import use_full_vector_width
 
 __all__ = [
     "__version__",
@@ -53,3 +54,7 @@ def open_results(path):
     from .results import open_dataset
 
     return open_dataset(path)
+
+
+# Before any plugin compiles a numba kernel: plugins import rotorstab first.
+use_full_vector_width()

@@ -23,6 +23,7 @@ from typing import Any
 import xarray as xr
 
 from . import __version__
+from .vector_width import vector_width
 
 __all__ = ["environment", "source_revision", "now", "document", "attach", "read", "to_prov_json", "format_text"]
 
@@ -79,6 +80,7 @@ def environment() -> dict[str, Any]:
         "host": socket.gethostname(),
         "platform": platform.platform(),
         "machine": platform.machine(),
+        "numba_vector_width_bits": vector_width(),
         "processor": platform.processor(),
     }
 

@@ -103,6 +103,25 @@ def test_filament_influence_matches_velocity():
     assert np.einsum("mki,k->mi", infl, g) == pytest.approx(bs.filament_velocity(t, a, b, g, 0.05), rel=1e-10)
 
 
+def test_reciprocal_square_root_to_double_precision():
+    # Reference: 1/sqrt(x) of numpy (correctly rounded).  The kernels' estimate plus Householder step
+    # must agree to a few units in the last place over its whole range, 1e-37 .. 3e38.
+    x = np.concatenate([np.logspace(-37, 38, 4001), np.random.default_rng(4).uniform(0.5, 2.0, 4001)])
+    got = np.array([bs._rsqrt(v) for v in x])
+    assert np.abs(got * np.sqrt(x) - 1.0).max() < 1e-15
+
+
+def test_filament_far_from_and_close_to_a_long_segment():
+    # Reference: straight segment of half-length a, point on its bisector at distance h:
+    # u = Gamma / (4 pi h) (cos t1 - cos t2) = Gamma / (4 pi h) 2 a / sqrt(a^2 + h^2) (Biot-Savart law), h = 1e-4 to
+    # 1e3 of a 2e6 m segment: far outside the single-precision range of |r1 x r2|^4 = (2 a h)^4.
+    gamma, a = 1.0, 1e6
+    h = np.logspace(-4, 3, 8)
+    t = np.stack([np.zeros_like(h), h, np.zeros_like(h)], -1)
+    u = bs.filament_velocity(t, np.array([[-a, 0, 0]]), np.array([[a, 0, 0]]), np.array([gamma]), 0.0)
+    assert u[:, 2] == pytest.approx(gamma / (4 * np.pi * h) * 2 * a / np.sqrt(a**2 + h**2), rel=1e-9)
+
+
 def test_squire_core_growth():
     # Reference: Squire (1965) / Bhagwat & Leishman (2002) eq. 9, rc^2 = rc0^2 + 4 alpha_L delta nu t.
     nu, a1, gamma, t, r0 = 1.5e-5, 1e-4, 0.8, 0.3, 0.004

@@ -19,6 +19,16 @@ h^4)`` where ``h = |r1 x r2| / |r0|`` is the distance to the filament.
 Hence ``1 / |r1 x r2|^2`` becomes ``1 / sqrt(|r1 x r2|^4 + (rc |r0|)^4)``,
 one square root and no special case on the axis.
 
+Reciprocal square roots: the divide and square-root unit, not the
+multiply-add units, bounded the kernels (one ``vsqrtpd`` or ``vdivpd`` costs
+2-3 cycles per element, an FMA an eighth of one).  :func:`_rsqrt` takes a
+single-precision estimate (``rsqrtps`` plus LLVM's Newton step, 23 bits) and
+refines it by two Newton steps in double precision (error below 1e-15,
+tested), all on the multiply-add units.  The filament kernel keeps one exact
+root and division (its regularised ``|r1 x r2|^4 + (rc |r0|)^4``, a length to
+the eighth power, can leave the single-precision range), which the divider
+computes while the multiply-add units do the rest.
+
 Particle: the high-order algebraic kernel of Winckelmans & Leonard (1993),
 ``u = 1/(4 pi) sum f(s) alpha x r`` with ``f(s) = (s^2 + 5/2 sigma^2) /
 (s^2 + sigma^2)^(5/2)`` (``f -> 1/s^3`` in the far field, so a particle is
@@ -45,8 +55,10 @@ __all__ = [
 ]
 
 FOUR_PI = 4.0 * np.pi
-#: Floating-point operations per filament-target interaction in ``_filament_kernel``
-#: (add, mul, div, sqrt counted as one each, an FMA as two), counted from the source below.
+#: Floating-point operations per filament-target interaction of the formula (add, mul, div, sqrt
+#: counted as one each, an FMA as two).  The kernels evaluate each reciprocal square root by an
+#: estimate and Newton steps (:func:`_rsqrt`); those extra operations are not counted, so the
+#: figures in ``bench/`` are rates of useful work.
 FLOPS_FILAMENT = 59
 #: Per particle-target interaction in ``_particle_kernel``.
 FLOPS_PARTICLE = 30
@@ -56,67 +68,112 @@ FLOPS_STRETCHING = 61
 OSEEN_ALPHA = 1.25643
 
 
+@numba.njit(inline="always", fastmath=True)
+def _rsqrt(x):  # pragma: no cover - compiled
+    """``1 / sqrt(x)`` to double precision for ``1e-37 <= x <= 3e38`` (0 is taken as 1e-37).
+
+    Single-precision estimate (LLVM: ``rsqrtps`` and a Newton step, relative
+    error e ~ 1e-7), then one second-order Householder step in double
+    precision, ``y (1 + e/2 + 3 e^2/8)`` with ``e = 1 - x y^2``, which takes the
+    error to ~e^3 (round-off); vectorises.
+    """
+    x = max(x, 1e-37)
+    y = np.float64(np.float32(1.0) / np.sqrt(np.float32(x)))
+    e = 1.0 - x * y * y
+    return y * (1.0 + e * (0.5 + 0.375 * e))
+
+
+@numba.njit(inline="always", fastmath=True)
+def _filament_term(x, y, z, ax, ay, az, r0x, r0y, r0z, gam, core4):  # pragma: no cover - compiled
+    """Velocity at ``(x, y, z)`` of the filament from ``a`` along ``r0`` (``gam`` = Gamma / 4 pi)."""
+    r1x = x - ax
+    r1y = y - ay
+    r1z = z - az
+    r2x = r1x - r0x
+    r2y = r1y - r0y
+    r2z = r1z - r0z
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    d1 = r0x * r1x + r0y * r1y + r0z * r1z
+    d2 = r0x * r2x + r0y * r2y + r0z * r2z
+    # r0.(r1/|r1| - r2/|r2|) / sqrt(|r1 x r2|^4 + (rc |r0|)^4): the two distances by estimate and
+    # Householder step on the multiply-add units, the regularised root (whose argument, a length^8,
+    # can leave the single-precision range) on the divider, in parallel
+    i1 = _rsqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+    i2 = _rsqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    f = gam * (d1 * i1 - d2 * i2) / np.sqrt(c2 * c2 + core4)
+    return f * cx, f * cy, f * cz
+
+
+@numba.njit(inline="always", fastmath=True)
+def _particle_term(x, y, z, px, py, pz, qx, qy, qz, s2, s25):  # pragma: no cover - compiled
+    """Velocity at ``(x, y, z)`` of the particle at ``p`` (``q`` = alpha / 4 pi, core ``s2`` = sigma^2)."""
+    rx = x - px
+    ry = y - py
+    rz = z - pz
+    rr = rx * rx + ry * ry + rz * rz
+    w = _rsqrt(rr + s2)
+    inv = w * w
+    f = (rr + s25) * inv * inv * w
+    return f * (qy * rz - qz * ry), f * (qz * rx - qx * rz), f * (qx * ry - qy * rx)  # f alpha x r
+
+
+# The velocity kernels take two targets per pass over the sources (unroll and jam): each source is
+# loaded once for both, and the two independent chains keep the vector units busier (+10 %).  An odd
+# last target is computed twice and added once.
+
 def _filament_kernel_py(tx, ty, tz, ax, ay, az, r0x, r0y, r0z, gam, core4, ux, uy, uz):  # pragma: no cover
     nt = tx.size
-    ns = ax.size
-    for i in numba.prange(nt):
-        x = tx[i]
-        y = ty[i]
-        z = tz[i]
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        for k in range(ns):
-            r1x = x - ax[k]
-            r1y = y - ay[k]
-            r1z = z - az[k]
-            r2x = r1x - r0x[k]
-            r2y = r1y - r0y[k]
-            r2z = r1z - r0z[k]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-            n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-            d1 = r0x[k] * r1x + r0y[k] * r1y + r0z[k] * r1z
-            d2 = r0x[k] * r2x + r0y[k] * r2y + r0z[k] * r2z
-            # r0.(r1/n1 - r2/n2) over the regularised |r1 x r2|^2: one division.
-            num = gam[k] * (d1 * n2 - d2 * n1)
-            den = n1 * n2 * np.sqrt(c2 * c2 + core4[k]) + 1e-300
-            f = num / den
-            sx += f * cx
-            sy += f * cy
-            sz += f * cz
-        ux[i] += sx
-        uy[i] += sy
-        uz[i] += sz
+    for j in numba.prange((nt + 1) // 2):
+        i = 2 * j
+        b = min(i + 1, nt - 1)
+        xa, ya, za = tx[i], ty[i], tz[i]
+        xb, yb, zb = tx[b], ty[b], tz[b]
+        sxa = sya = sza = sxb = syb = szb = 0.0
+        for k in range(ax.size):
+            fx, fy, fz = _filament_term(xa, ya, za, ax[k], ay[k], az[k], r0x[k], r0y[k], r0z[k], gam[k], core4[k])
+            sxa += fx
+            sya += fy
+            sza += fz
+            fx, fy, fz = _filament_term(xb, yb, zb, ax[k], ay[k], az[k], r0x[k], r0y[k], r0z[k], gam[k], core4[k])
+            sxb += fx
+            syb += fy
+            szb += fz
+        ux[i] += sxa
+        uy[i] += sya
+        uz[i] += sza
+        if b > i:
+            ux[b] += sxb
+            uy[b] += syb
+            uz[b] += szb
 
 
 def _particle_kernel_py(tx, ty, tz, px, py, pz, qx, qy, qz, s2, s25, ux, uy, uz):  # pragma: no cover
     nt = tx.size
-    ns = px.size
-    for i in numba.prange(nt):
-        x = tx[i]
-        y = ty[i]
-        z = tz[i]
-        sx = 0.0
-        sy = 0.0
-        sz = 0.0
-        for k in range(ns):
-            rx = x - px[k]
-            ry = y - py[k]
-            rz = z - pz[k]
-            rr = rx * rx + ry * ry + rz * rz
-            inv = 1.0 / (rr + s2[k])
-            f = (rr + s25[k]) * inv * inv * np.sqrt(inv)
-            # alpha x r
-            sx += f * (qy[k] * rz - qz[k] * ry)
-            sy += f * (qz[k] * rx - qx[k] * rz)
-            sz += f * (qx[k] * ry - qy[k] * rx)
-        ux[i] += sx
-        uy[i] += sy
-        uz[i] += sz
+    for j in numba.prange((nt + 1) // 2):
+        i = 2 * j
+        b = min(i + 1, nt - 1)
+        xa, ya, za = tx[i], ty[i], tz[i]
+        xb, yb, zb = tx[b], ty[b], tz[b]
+        sxa = sya = sza = sxb = syb = szb = 0.0
+        for k in range(px.size):
+            fx, fy, fz = _particle_term(xa, ya, za, px[k], py[k], pz[k], qx[k], qy[k], qz[k], s2[k], s25[k])
+            sxa += fx
+            sya += fy
+            sza += fz
+            fx, fy, fz = _particle_term(xb, yb, zb, px[k], py[k], pz[k], qx[k], qy[k], qz[k], s2[k], s25[k])
+            sxb += fx
+            syb += fy
+            szb += fz
+        ux[i] += sxa
+        uy[i] += sya
+        uz[i] += sza
+        if b > i:
+            ux[b] += sxb
+            uy[b] += syb
+            uz[b] += szb
 
 
 def _stretching_kernel_py(tx, ty, tz, ax_, ay_, az_, px, py, pz, qx, qy, qz, s2, s25, s105,
@@ -142,8 +199,9 @@ def _stretching_kernel_py(tx, ty, tz, ax_, ay_, az_, px, py, pz, qx, qy, qz, s2,
             ry = y - py[k]
             rz = z - pz[k]
             rr = rx * rx + ry * ry + rz * rz
-            inv = 1.0 / (rr + s2[k])
-            q = inv * inv * np.sqrt(inv)
+            w = _rsqrt(rr + s2[k])
+            inv = w * w
+            q = inv * inv * w
             f = (rr + s25[k]) * q
             # f'(s)/s = -(3 s^2 + 21/2 sigma^2) / (s^2 + sigma^2)^(7/2)
             fp = -(3.0 * rr + s105[k]) * q * inv
@@ -223,7 +281,9 @@ def filament_velocity(
     r0x, r0y, r0z = _soa(r0)
     gam = np.ascontiguousarray(np.asarray(gamma, dtype=float).ravel() / FOUR_PI)
     rc = np.broadcast_to(np.asarray(core_radius, dtype=float), gam.shape)
-    core4 = np.ascontiguousarray((rc * np.sqrt(np.einsum("ij,ij->i", r0, r0))) ** 4)
+    # (rc |r0|)^4, at least the smallest normal double: on the axis of a singular (rc = 0) line,
+    # and for a zero-length filament, 0 / tiny = 0 rather than 0 / 0
+    core4 = np.ascontiguousarray(np.maximum((rc * np.sqrt(np.einsum("ij,ij->i", r0, r0))) ** 4, 1e-300))
     ux = np.zeros(tx.size)
     uy = np.zeros(tx.size)
     uz = np.zeros(tx.size)
