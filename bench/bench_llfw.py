@@ -5,11 +5,13 @@
   cost of each step is recorded against the wake age reached;
 * panel count: runs with 6 .. 24 panels and a wake of 2 revolutions;
 * memory: peak resident set size of the process and the size of the wake;
-* estimate of one case (trim plus identification): the steady hover march
-  plus ``--chirps`` prescribed-motion runs of ``--chirp-seconds`` (the rma
-  identifier's default design: 7 runs of 8 s), times 2 for the twin of the
-  reference subtraction, at the full-wake cost per step (the trim's further
-  iterations are frozen-wake solves, negligible).
+* estimate of one case (trim plus identification) on ``--workers`` cores:
+  the steady hover march (serial), then ``--chirps`` prescribed-motion runs
+  of ``--chirp-seconds`` (the rma identifier's default design: 7 runs of
+  8 s) plus the unperturbed twin of the reference subtraction, one per
+  worker (shared by that worker's runs), spread over the workers, at the
+  full-wake cost per step (the trim's further iterations are frozen-wake
+  solves, negligible).
 
 Both wall-clock and process CPU time are reported (the cores may be shared).
 A log-log plot goes to ``bench/llfw_cost.png``.
@@ -67,8 +69,7 @@ def main() -> None:
     # the rma identifier's default design: 7 runs (6 coordinates + validation) of 8 s
     ap.add_argument("--chirps", type=int, default=7)
     ap.add_argument("--chirp-seconds", type=float, default=8.0)
-    ap.add_argument("--twin", type=float, default=2.0,
-                    help="cost factor of the simulations (2: reference subtraction marches a twin)")
+    ap.add_argument("--workers", type=int, default=2, help="worker processes sharing the runs (cores)")
     ap.add_argument("--steady-revolutions", type=float, default=12.0)
     ap.add_argument("--near", type=float, default=4.0, help="lattice revolutions (paper: 4)")
     ap.add_argument("--age", type=float, default=8.0, help="particle maximum age, revolutions (paper: 8)")
@@ -107,13 +108,13 @@ def main() -> None:
           f"ratio {rss_mb / GOAL_MEMORY_MB:.2f}")
 
     steps_steady = args.steady_revolutions * spr
-    steps_chirp = args.twin * args.chirps * args.chirp_seconds * OMEGA / np.radians(args.azimuth)
+    steps_run = args.chirp_seconds * OMEGA / np.radians(args.azimuth)
+    runs_per_worker = np.ceil(args.chirps / args.workers) + 1  # + the worker's twin
     for label, per_step in (("wall", full_wall), ("cpu", full_cpu)):
-        total = (steps_steady + steps_chirp) * per_step
-        print(f"case estimate ({label}): steady {steps_steady:.0f} steps + {args.chirps} runs x "
-              f"{args.chirp_seconds} s x twin {args.twin:g} = {steps_chirp:.0f} steps at {per_step:.3f} s/step "
-              f"-> {total:.0f} s; goal {GOAL_CASE_S:.0f} s: "
-              f"ratio {total / GOAL_CASE_S:.2f}")
+        total = (steps_steady + runs_per_worker * steps_run) * per_step
+        print(f"case estimate ({label}, {args.workers} workers): steady {steps_steady:.0f} steps + "
+              f"({args.chirps} runs + {args.workers} twins) of {steps_run:.0f} steps over {args.workers} workers, "
+              f"at {per_step:.3f} s/step -> {total:.0f} s; goal {GOAL_CASE_S:.0f} s: ratio {total / GOAL_CASE_S:.2f}")
 
     import matplotlib
 

@@ -78,7 +78,8 @@ _OPTIONS: dict[str, Any] = {
     "reference_subtraction": {"type": "boolean", "default": True,
                               "description": "simulation() also marches an unperturbed twin from the same wake and "
                                              "returns steady + (perturbed - twin) loads: removes the aperiodic "
-                                             "free-wake scatter from the response (twice the cost)"},
+                                             "free-wake scatter from the response (one twin per worker, shared by "
+                                             "the runs of an identification)"},
     "wake_update_interval": {"type": "integer", "minimum": 1, "default": 1,
                              "description": "full Biot-Savart update of the wake convection every this many steps; "
                                             "in between, lattice rows older than wake_update_fresh_revolutions move "
@@ -91,6 +92,10 @@ _OPTIONS: dict[str, Any] = {
     "tree_opening_angle": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.4,
                            "description": "Barnes-Hut opening criterion theta = cell size / distance"},
 }
+
+
+#: Twins kept per plugin instance (each holds one wake, a few MB).
+_KEEP_REFERENCES = 4
 
 
 def _thin_airfoil(alpha: np.ndarray, reynolds: np.ndarray, mach: np.ndarray):
@@ -349,7 +354,9 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         # every identification run of a case starts from this wake at this step: one twin serves them all
         ref_key = (key, float(time_step))
         if ref_key not in self._references:
-            self._references.clear()  # a new case: the previous case's twin is not needed again
+            # a worker may take the runs of a few cases in turn: keep the latest few twins
+            while len(self._references) >= _KEEP_REFERENCES:
+                self._references.pop(next(iter(self._references)))
             self._references[ref_key] = new_reference()
         steady = steady_loads(ds["force"].transpose("station", "component").values,
                               ds["moment"].transpose("station", "component").values, start.displacement.shape)
