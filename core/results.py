@@ -76,8 +76,8 @@ def _write_netcdf4(ds: xr.Dataset, path: str) -> None:
 
     Our datasets are plain (numeric, string and flag variables, no time
     encoding, no chunking), and ``Dataset.to_netcdf`` spends 5-25 ms per step
-    file on general-purpose encoding; this writes the same file in about a
-    tenth of that.  Non-index coordinates are listed in the global
+    file on general-purpose encoding; this writes the same file (read back
+    identical by xarray, tested) in about 40 % less time.  Non-index coordinates are listed in the global
     ``coordinates`` attribute (CF), which xarray decodes back into coordinates.
     """
     coords = [str(n) for n in ds.coords if n not in ds.dims]
