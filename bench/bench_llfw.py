@@ -6,12 +6,13 @@
 * panel count: runs with 6 .. 24 panels and a wake of 2 revolutions;
 * memory: peak resident set size of the process and the size of the wake;
 * estimate of one case (trim plus identification) on ``--workers`` cores:
-  the steady hover march (serial), then ``--chirps`` prescribed-motion runs
-  of ``--chirp-seconds`` (the rma identifier's default design: 7 runs of
-  8 s) plus the unperturbed twin of the reference subtraction, one per
-  worker (shared by that worker's runs), spread over the workers, at the
-  full-wake cost per step (the trim's further iterations are frozen-wake
-  solves, negligible).
+  the steady hover march (one process, numba threads on all cores: the
+  wall time per step), then ``--chirps`` prescribed-motion runs of
+  ``--chirp-seconds`` (default: the design of ``workflows/sharpe_hover_llfw.yaml``,
+  8 multiblade coordinates + 1 validation run of 2 s) plus the unperturbed
+  twin of the reference subtraction, one per worker, spread over the
+  single-threaded workers (the CPU time per step); the trim's further
+  iterations are frozen-wake solves, negligible.
 
 Both wall-clock and process CPU time are reported (the cores may be shared).
 A log-log plot goes to ``bench/llfw_cost.png``.
@@ -66,9 +67,9 @@ def main() -> None:
     ap.add_argument("--panels", type=int, default=12)
     ap.add_argument("--azimuth", type=float, default=10.0)
     ap.add_argument("--fast", default="direct", choices=["tree", "direct"])
-    # the rma identifier's default design: 7 runs (6 coordinates + validation) of 8 s
-    ap.add_argument("--chirps", type=int, default=7)
-    ap.add_argument("--chirp-seconds", type=float, default=8.0)
+    # the design of workflows/sharpe_hover_llfw.yaml: 8 coordinates + 1 validation run, 2 s each
+    ap.add_argument("--chirps", type=int, default=9)
+    ap.add_argument("--chirp-seconds", type=float, default=2.0)
     ap.add_argument("--workers", type=int, default=2, help="worker processes sharing the runs (cores)")
     ap.add_argument("--steady-revolutions", type=float, default=12.0)
     ap.add_argument("--near", type=float, default=4.0, help="lattice revolutions (paper: 4)")
@@ -110,11 +111,11 @@ def main() -> None:
     steps_steady = args.steady_revolutions * spr
     steps_run = args.chirp_seconds * OMEGA / np.radians(args.azimuth)
     runs_per_worker = np.ceil(args.chirps / args.workers) + 1  # + the worker's twin
-    for label, per_step in (("wall", full_wall), ("cpu", full_cpu)):
-        total = (steps_steady + runs_per_worker * steps_run) * per_step
-        print(f"case estimate ({label}, {args.workers} workers): steady {steps_steady:.0f} steps + "
-              f"({args.chirps} runs + {args.workers} twins) of {steps_run:.0f} steps over {args.workers} workers, "
-              f"at {per_step:.3f} s/step -> {total:.0f} s; goal {GOAL_CASE_S:.0f} s: ratio {total / GOAL_CASE_S:.2f}")
+    total = steps_steady * full_wall + runs_per_worker * steps_run * full_cpu
+    print(f"case estimate ({args.workers} workers): steady {steps_steady:.0f} steps x {full_wall:.3f} s (wall, "
+          f"all threads) + ({args.chirps} runs + {args.workers} twins) x {steps_run:.0f} steps over {args.workers} "
+          f"single-threaded workers x {full_cpu:.3f} s (cpu) -> {total:.0f} s; goal {GOAL_CASE_S:.0f} s: "
+          f"ratio {total / GOAL_CASE_S:.2f}")
 
     import matplotlib
 
