@@ -119,9 +119,9 @@ def _cmd_modes(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from .report import main as report_main
+    from .report import run_from_args
 
-    return report_main(args.args)
+    return run_from_args(args)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -162,9 +162,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speeds", type=int, default=51, help="number of rotor speeds from 0 (default 51)")
     p.set_defaults(func=_cmd_modes)
 
-    p = sub.add_parser("report", help="regenerate the Sharpe validation report (docs/sharpe.md) from results",
-                       add_help=False)
-    p.add_argument("args", nargs=argparse.REMAINDER, help="RESULTS_DIR [--llfw DIR] [--out FILE]")
+    p = sub.add_parser("report", help="regenerate the Sharpe validation report (docs/sharpe.md) from results")
+    from .report import add_arguments
+
+    add_arguments(p)
     p.set_defaults(func=_cmd_report)
     return parser
 

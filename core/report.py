@@ -328,7 +328,18 @@ def _num(x: float | None, fmt: str = ".3g") -> str:
     return "-" if x is None or not np.isfinite(x) else format(x, fmt)
 
 
-def _lag_table(fidelities: dict[str, xr.Dataset | None], mode: str = "lag1") -> list[str]:
+def _validation_error(identification: xr.Dataset | None, dim: str | None) -> dict[float, float]:
+    """Sweep value -> overall relative validation error of the identified model (the RMA's time-domain check)."""
+    if identification is None or dim is None or "validation_error_overall" not in identification:
+        return {}
+    err = identification["validation_error_overall"]
+    if dim not in err.dims:
+        return {}
+    return {float(v): float(e) for v, e in zip(err[dim].values, np.ravel(err.values), strict=True)}
+
+
+def _lag_table(fidelities: dict[str, xr.Dataset | None], mode: str = "lag1",
+               identifications: dict[str, xr.Dataset | None] | None = None) -> list[str]:
     series = {name: (fg.lag_poles(ds, mode) if ds is not None else None) for name, ds in fidelities.items()}
     columns: list[tuple[str, str]] = []
     for name, s in series.items():
@@ -338,10 +349,12 @@ def _lag_table(fidelities: dict[str, xr.Dataset | None], mode: str = "lag1") -> 
     first = next((ds for ds in fidelities.values() if ds is not None), None)
     dim = fg.sweep_dim(first) if first is not None else None
     sweep_head = fg._sweep_label(first, dim) if dim else "collective pitch (deg)"
+    errors = {name: _validation_error((identifications or {}).get(name), dim) for name in fidelities}
+    errors = {name: e for name, e in errors.items() if e}
     head = f"| {sweep_head} | " + " | ".join(
         f"{name} {lab or mode} decay rate (1/s) | {name} {lab or mode} damping ratio (%)"
-        for name, lab in columns) + " |"
-    lines = [head, "|" + "---|" * (1 + 2 * len(columns))]
+        for name, lab in columns) + "".join(f" | {name} validation error (1)" for name in errors) + " |"
+    lines = [head, "|" + "---|" * (1 + 2 * len(columns) + len(errors))]
     for v in sweeps:
         cells = [f"{v:g}"]
         for name, lab in columns:
@@ -354,6 +367,7 @@ def _lag_table(fidelities: dict[str, xr.Dataset | None], mode: str = "lag1") -> 
                 cells += ["-", "-"]
             else:
                 cells += [_num(s[lab]["decay_rate"][k[0]], ".3f"), _num(100 * s[lab]["damping_ratio"][k[0]], ".3f")]
+        cells += [_num(e.get(v, np.nan), ".3f") for e in errors.values()]
         lines.append("| " + " | ".join(cells) + " |")
     return lines
 
@@ -444,13 +458,17 @@ def render(bem: dict[str, xr.Dataset | None], llfw: dict[str, xr.Dataset | None]
 
     lines += ["## Lag decay rate and damping ratio against collective", "",
               "Decay rate sigma = -Re(lambda), damping ratio -Re(lambda)/|lambda| of the poles labelled "
-              "`lag1_collective` and `lag1_differential` (complete system).", ""]
+              "`lag1_collective` and `lag1_differential` (complete system, modes tracked along the sweep). "
+              "The validation error is the identified model's relative RMS error on the multisine "
+              "validation run: where it is large the identified aerodynamics, and the poles, are not "
+              "trustworthy.", ""]
     llfw_res = (llfw or {}).get("results")
     names = (fg._fidelity(res) if res is not None else "bem", fg._fidelity(llfw_res) if llfw_res is not None
              else "llfw")
     if names[0] == names[1]:
         names = (f"{names[0]} (1)", f"{names[1]} (2)")
-    lines += _lag_table({names[0]: res, names[1]: llfw_res}) + [""]
+    lines += _lag_table({names[0]: res, names[1]: llfw_res}, identifications={
+        names[0]: bem.get("identification"), names[1]: (llfw or {}).get("identification")}) + [""]
 
     lines += ["## The paper's findings", ""]
     sets = [(names[0], bem)] + ([(names[1], llfw)] if llfw and llfw.get("results") is not None else [])
@@ -539,14 +557,16 @@ def report(bem_dir: Path, llfw_dir: Path | None, out: Path, *, draw: bool = True
     return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    """``python -m rotorstab.report RESULTS_DIR [--llfw DIR] [--out docs/sharpe.md] [--no-figures]``."""
-    p = argparse.ArgumentParser(prog="rotorstab report", description=__doc__.splitlines()[0])
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    """The command-line arguments of the report (``rotorstab report`` and ``python -m rotorstab.report``)."""
     p.add_argument("results_dir", type=Path, help="output directory of the BEM study")
     p.add_argument("--llfw", type=Path, default=None, help="output directory of the lifting-line/free-wake study")
     p.add_argument("--out", type=Path, default=Path("docs/sharpe.md"), help="Markdown file to write")
     p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
-    args = p.parse_args(argv)
+
+
+def run_from_args(args: argparse.Namespace) -> int:
+    """Write the report for parsed :func:`add_arguments` arguments; exit status."""
     if not args.results_dir.is_dir():
         print(f"rotorstab report: {args.results_dir} is not a directory", file=sys.stderr)
         return 2
@@ -554,6 +574,13 @@ def main(argv: list[str] | None = None) -> int:
     path = report(args.results_dir, args.llfw, args.out, draw=not args.no_figures)
     print(path)
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m rotorstab.report RESULTS_DIR [--llfw DIR] [--out docs/sharpe.md] [--no-figures]``."""
+    p = argparse.ArgumentParser(prog="rotorstab report", description=__doc__.splitlines()[0])
+    add_arguments(p)
+    return run_from_args(p.parse_args(argv))
 
 
 if __name__ == "__main__":

@@ -160,3 +160,25 @@ def test_sharpe_two_case_report(sharpe_two_cases, tmp_path):  # noqa: F811 (the 
     lines = [x for x in text.splitlines() if x[:3] in ("1. ", "2. ", "3. ", "4. ")]
     assert [x.split("**")[1] for x in lines] == [f.verdict for f in expected]
     assert len(list((tmp_path / "figures").glob("fig*.png"))) == 9
+
+
+def test_report_subcommand_help_and_bad_directory(tmp_path, capsys):
+    # `rotorstab report --help` is argparse's help (exit 0), a missing directory one line and exit 2
+    from rotorstab import cli
+
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["report", "--help"])
+    assert stop.value.code == 0
+    assert "--llfw" in capsys.readouterr().out
+    assert cli.main(["report", str(tmp_path / "missing")]) == 2
+    assert "is not a directory" in capsys.readouterr().err
+
+
+def test_lag_table_reports_the_validation_error():
+    # the identified model's validation error goes next to the poles it produced, per sweep value
+    res = xr.Dataset(coords={"collective_pitch": ("collective_pitch", [0.0, 6.0], {"units": "degree"})})
+    ident = xr.Dataset({"validation_error_overall": (("collective_pitch",), [0.25, 0.004])},
+                       coords={"collective_pitch": [0.0, 6.0]})
+    assert rp._validation_error(ident, "collective_pitch") == {0.0: 0.25, 6.0: 0.004}
+    assert rp._validation_error(None, "collective_pitch") == {}
+    assert rp._validation_error(res, "collective_pitch") == {}

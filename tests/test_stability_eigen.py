@@ -227,3 +227,32 @@ def test_equal_collective_and_differential_blocks_are_labelled_once() -> None:
     # the pair of equal poles: one collective and one differential eigenvector each
     lag = [i for i, lab in enumerate(ds["mode_label"].values) if lab.startswith("lag1")]
     np.testing.assert_allclose(_lam(ds)[lag[0]], _lam(ds)[lag[1]], rtol=1e-10)
+
+
+def test_track_survives_a_case_without_it() -> None:
+    """A pole missing from one case (a poorly identified model) rejoins its track in the next case."""
+    coords = ["flap1_collective", "lag1_collective"]
+    m, c, k = np.eye(2), np.diag([0.5, 1.0]), np.diag([4000.0, 20000.0])
+    method = EigenStability()
+    a = method.poles(_structure(coords, m, c, k), None)
+    labels = [str(v) for v in a["mode_label"].values]
+    lag = labels.index("lag1_collective")
+    gap = a.isel(pole=[j for j in range(a.sizes["pole"]) if j != lag])  # the lag pole lost in this case
+    first, middle, last = method.track([a, gap, a])
+    lag_track = int(first["pole"].values[lag])
+    # reference: the same structure in the first and last case, so the same pole, the same track
+    assert lag_track not in middle["pole"].values
+    assert str(last.sel(pole=lag_track)["mode_label"].values) == "lag1_collective"
+    assert list(last["pole"].values) == list(first["pole"].values)
+
+
+def test_tracking_refuses_a_pairing_of_different_shapes() -> None:
+    """MAC = 0 between two shapes: with a cost limit the new pole opens a track instead of being paired."""
+    from rotorstab_eigen.mac import match_poles
+
+    phi_prev = np.array([[1.0], [0.0]], complex)
+    phi_new = np.array([[0.0], [1.0]], complex)
+    lam = np.array([-1.0 + 160j])
+    # reference: cost 1 - MAC + w |dlambda|/|lambda| = 1 > 0.5 for orthogonal shapes
+    assert match_poles(lam, phi_prev, lam, phi_new, 0.1, 0.5)[0] == -1
+    assert match_poles(lam, phi_prev, lam, phi_new, 0.1)[0] == 0  # without a limit the assignment pairs them

@@ -19,8 +19,10 @@ models:
   aerodynamics:
     plugin: llfw
     # The paper's wake (sec. 5) is a 4-revolution vortex lattice, 4 panels merged per particle and particles
-    # dropped at 8 revolutions; with 12 panels that costs hours per case here (docs/benchmarks.md).  This
-    # study keeps the method and merging rule with a shorter wake and coarser steps (about 20 min CPU a case):
+    # dropped at 8 revolutions.  This study keeps the method and merging rule with a shorter wake and coarser
+    # steps: about 90 s a case on 2 cores (the paper's wake length at this resolution 240 s, 12 panels and
+    # 10 deg steps about 1 400 s; docs/benchmarks.md).  The longer wake also identifies worse here: the
+    # integral coherence of the lag coordinates halves (docs/llfw.md).
     n_panels: 8                      # spanwise lifting-line panels
     azimuth_step: 15                 # degree, steady free-wake march
     near_wake_revolutions: 2         # vortex lattice kept for 2 revolutions (paper: 4)

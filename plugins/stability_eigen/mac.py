@@ -38,6 +38,7 @@ def match_poles(
     lam_new: np.ndarray,
     phi_new: np.ndarray,
     eigenvalue_weight: float = 0.1,
+    max_cost: float = np.inf,
 ) -> np.ndarray:
     """Assign the poles of a new case to those of the previous case.
 
@@ -46,6 +47,9 @@ def match_poles(
     Hungarian algorithm (Kuhn, 1955); MAC of the structural part of the
     eigenvectors dominates, the eigenvalue distance breaks ties between
     shapes the MAC cannot tell apart (aerodynamic poles, repeated shapes).
+    A pairing that costs more than ``max_cost`` is not made: that pole is
+    unmatched (a pole of another shape is not the same mode, whatever the
+    assignment would prefer).
 
     Returns
     -------
@@ -58,6 +62,7 @@ def match_poles(
     dist = np.abs(lam_prev[:, None] - lam_new[None, :]) / np.maximum(scale, 1e-300)
     cost = 1.0 - mac + eigenvalue_weight * dist
     rows, cols = linear_sum_assignment(cost)
+    keep = cost[rows, cols] <= max_cost
     order = np.full(len(lam_prev), -1, dtype=int)
-    order[rows] = cols
+    order[rows[keep]] = cols[keep]
     return order

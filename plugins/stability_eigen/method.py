@@ -55,6 +55,9 @@ OPTIONS_SCHEMA: dict[str, Any] = {
         "eigenvalue_weight": {"type": "number", "minimum": 0.0, "default": 0.1,
                               "description": "weight of the relative eigenvalue distance in the MAC "
                                              "tracking cost 1 - MAC + w |dlambda|/|lambda|"},
+        "track_max_cost": {"type": "number", "exclusiveMinimum": 0.0, "default": 0.5,
+                           "description": "largest tracking cost of a pairing (0.5: MAC at least about 0.5); "
+                                          "a pole costing more to every track opens a new track"},
     },
 }
 
@@ -308,38 +311,45 @@ class EigenStability(StabilityMethod):
         """Order the poles of a sweep consistently by MAC (see :func:`rotorstab_eigen.mac.match_poles`).
 
         The ``pole`` coordinate of every returned case is the track index: a
-        pole keeps the index of the pole of the previous case it matches; new
-        poles get new indices.  ``track_label`` is the label of the track where
-        it first appears.
+        pole keeps the index of the track it matches; new poles get new
+        indices.  Each case is matched against the last pole of every track
+        seen so far, not only those of the previous case, so a track survives
+        a case where it is missing or poorly identified (a noisy identified
+        model can shift or replace a pole in one case).  ``track_label`` is the
+        label of the track where it first appears.
         """
         if not cases:
             return []
         out = []
-        prev = cases[0]
-        ids = np.arange(prev.sizes["pole"])
-        first = prev.assign_coords(pole=("pole", ids, prev["pole"].attrs))
+        first = cases[0]
+        ids = np.arange(first.sizes["pole"])
+        first = first.assign_coords(pole=("pole", ids, first["pole"].attrs))
         track_label = {int(i): str(lab) for i, lab in zip(ids, first["mode_label"].values, strict=True)}
         first["track_label"] = ("pole", first["mode_label"].values.copy(), _attrs("1", "label of the track"))
         out.append(first)
+        # the last pole of every track: eigenvalue and structural mode shape
+        last = {int(i): (complex(first["eigenvalue_real"].values[j], first["eigenvalue_imag"].values[j]),
+                         first["mode_shape"].values[j]) for j, i in enumerate(ids)}
         next_id = int(ids.max(initial=-1)) + 1
-        prev = first
         for case in cases[1:]:
-            lam_p = prev["eigenvalue_real"].values + 1j * prev["eigenvalue_imag"].values
+            track_ids = np.array(sorted(last))
+            lam_t = np.array([last[i][0] for i in track_ids])
+            phi_t = np.array([last[i][1] for i in track_ids]).T
             lam_n = case["eigenvalue_real"].values + 1j * case["eigenvalue_imag"].values
-            order = match_poles(lam_p, prev["mode_shape"].values.T, lam_n, case["mode_shape"].values.T,
-                                self.options["eigenvalue_weight"])
+            order = match_poles(lam_t, phi_t, lam_n, case["mode_shape"].values.T,
+                                self.options["eigenvalue_weight"], self.options["track_max_cost"])
             new_ids = np.full(lam_n.size, -1, dtype=int)
-            prev_ids = prev["pole"].values
             for i, j in enumerate(order):
                 if j >= 0:
-                    new_ids[j] = prev_ids[i]
+                    new_ids[j] = track_ids[i]
             for j in np.flatnonzero(new_ids < 0):
                 new_ids[j] = next_id
                 track_label[next_id] = str(case["mode_label"].values[j])
                 next_id += 1
+            for j, i in enumerate(new_ids):
+                last[int(i)] = (complex(lam_n[j]), case["mode_shape"].values[j])
             c = case.assign_coords(pole=("pole", new_ids, case["pole"].attrs)).sortby("pole")
             c["track_label"] = ("pole", np.array([track_label[int(i)] for i in c["pole"].values], dtype=str),
                                 _attrs("1", "label of the track"))
             out.append(c)
-            prev = c
         return out
