@@ -116,3 +116,30 @@ def test_shared_twin_replays_exactly(marched):
     _, forces_half_fresh = run(half)
     for a, b in zip(forces_half, forces_half_fresh, strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def test_perturbation_wake_follows_the_twin():
+    # perturbation_wake: reference.  Blades at rest: the perturbed run is the twin, so the loads are
+    # the steady ones exactly (steady + (perturbed - twin), Kelvin-exact bookkeeping).  Blades moving:
+    # the perturbed lattice rows behind the blade and the particles sit exactly where the twin's are
+    # (one shared geometry), while the strengths respond to the motion.
+    rotor = Rotor.from_dict(SHARPE)
+    cond = OperatingCondition(rotor_speed=OMEGA, collective_pitch=np.radians(6.0))
+    plugin = LiftingLineFreeWake(**TINY, perturbation_wake="reference")
+    ds = plugin.steady(rotor, cond, SectionMotion.zeros(2, 6))
+    dt = np.radians(30.0) / OMEGA
+    rest = plugin.simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
+    f0 = np.broadcast_to(ds["force"].transpose("station", "component").values, (2, 6, 3))
+    for k in range(1, 16):  # past the first conversion into particles (1 revolution = 12 steps)
+        np.testing.assert_array_equal(rest.advance(k * dt, SectionMotion.zeros(2, 6)).force, f0)
+    rot = np.zeros((2, 6, 3))
+    rot[..., 0] = np.radians(0.5)
+    moved = plugin.simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
+    for k in range(1, 16):
+        lo = moved.advance(k * dt, SectionMotion(np.zeros((2, 6, 3)), rot))
+        twin = moved.reference.sim.wake if moved.reference.sim.time == moved.perturbed.time else None
+        if twin is not None:
+            np.testing.assert_array_equal(moved.perturbed.wake.nodes[:, 1:], twin.nodes[:, 1:])
+            np.testing.assert_array_equal(moved.perturbed.wake.particle_position, twin.particle_position)
+    assert moved.perturbed.wake.n_particles > 0
+    assert np.all(lo.force[:, -3:, 2] > f0[:, -3:, 2])  # more pitch, more lift

@@ -28,6 +28,10 @@ models:
     near_wake_revolutions: 2         # vortex lattice kept for 2 revolutions (paper: 4)
     panels_per_particle: 4           # 4 lattice panels merged into one vortex particle (paper: 4)
     particle_max_age_revolutions: 4  # particles dropped after 4 revolutions (paper: 8)
+    # identification runs: the perturbed wake moves with the unperturbed twin's free-wake geometry, so the
+    # two wakes cannot part chaotically (measured at 6 deg: validation error 0.31 -> 0.12, integral coherence
+    # of the lag coordinates 34 -> 56 Hz; docs/llfw.md)
+    perturbation_wake: reference
   structure:
     plugin: timoshenko
     elements: 20

@@ -127,6 +127,13 @@ class FreeWakeSimulation:
         # node velocities of the last full wake update (for update_interval > 1), and the steps since
         self._node_velocity: np.ndarray | None = None
         self._stale_steps = 0
+        #: if a list: the wake geometry of every step is appended, for runs that follow this one's:
+        #: the convected lattice nodes before the oldest rows turn into particles, and the particle
+        #: positions after
+        self.record_geometry: list[tuple[np.ndarray, np.ndarray]] | None = None
+        #: if set: the convected geometry of this step, taken from a reference run instead of
+        #: convecting this wake (see ``TwinSimulation``, ``perturbation_wake: reference``)
+        self.follow_geometry: tuple[np.ndarray, np.ndarray] | None = None
 
     # -- the AeroSimulation protocol -------------------------------------------
     def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
@@ -148,10 +155,64 @@ class FreeWakeSimulation:
     def step(self, motion: SectionMotion, dt: float) -> StepResult:
         """One time step of length ``dt`` (s) to the blades at ``motion``."""
         s = self.settings
-        wake = self.wake
         t_new = self.time + dt
         self.core.reference_circulation = float(np.abs(self.bound_gamma).max())
         sec_new = section_state(self.geom, self.condition, motion, t_new)
+        followed, self.follow_geometry = self.follow_geometry, None
+        new = self._convected(sec_new, dt) if followed is None else self._followed(sec_new, dt, followed[0])
+        nodes_before = new.nodes.copy() if self.record_geometry is not None else None
+        convert_oldest_rows(new, s.near_wake_age, s.panels_per_particle, self.core, s.particle_core_factor)
+        remove_old_particles(new, s.particle_max_age)
+        if followed is not None:
+            # every particle where the reference has it, also those just made (at the impulse centre
+            # of this run's strengths, which for a group of small net circulation can lie far from the
+            # reference's): the two wakes share one geometry
+            if followed[1].shape != new.particle_position.shape:
+                raise ValueError("the followed geometry does not match this wake (another run's steps?)")
+            new.particle_position = followed[1].copy()
+        if self.record_geometry is not None:
+            self.record_geometry.append((nodes_before, new.particle_position.copy()))
+        if self._node_velocity is not None:
+            self._node_velocity = self._node_velocity[:, :new.nodes.shape[1]]
+        self.wake = new
+        res = self.solve(sec_new, dt)
+        self.time = t_new
+        self.section = sec_new
+        return res
+
+    def _followed(self, sec_new: SectionState, dt: float, nodes: np.ndarray) -> WakeState:
+        """The wake after a step on the reference run's convected lattice, with this run's strengths.
+
+        Row 0 follows this run's blades; the older rows take the reference's
+        convected positions of this step (``nodes``, before its conversion to
+        particles), the particles the reference's positions after it (in
+        :meth:`step`); circulations shift with the rows and the particles
+        stretch in this run's own velocity field.  The linearisation about the
+        reference with the geometry perturbation left out: no free convection
+        here, so no chaotic parting of the two wakes.
+        """
+        s = self.settings
+        wake = self.wake
+        if nodes.shape[1] != wake.nodes.shape[1] + 1:
+            raise ValueError("the followed geometry does not match this wake (another run's steps?)")
+        alpha = wake.particle_alpha
+        if s.particle_stretching and wake.n_particles:
+            alpha = alpha + dt * particle_stretching_rate(wake, self.core, self.summation)
+        return WakeState(
+            nodes=np.concatenate([sec_new.nodes_inertial[:, None], nodes[:, 1:]], axis=1),
+            gamma=np.concatenate([self.bound_gamma[:, None], wake.gamma], axis=1),
+            row_age=np.concatenate([[0.0], wake.row_age + dt]),
+            gamma_converted=wake.gamma_converted.copy(),
+            particle_position=wake.particle_position.copy(),  # replaced after the conversion
+            particle_alpha=alpha,
+            particle_sigma=wake.particle_sigma.copy(),
+            particle_age=wake.particle_age + dt,
+        )
+
+    def _convected(self, sec_new: SectionState, dt: float) -> WakeState:
+        """The wake after a step of free convection (before the oldest rows turn into particles)."""
+        s = self.settings
+        wake = self.wake
         nb, nrow, nn, _ = wake.nodes.shape
         n_nodes = nb * nrow * nn
         pts = np.concatenate([wake.nodes.reshape(-1, 3), wake.particle_position])
@@ -209,14 +270,7 @@ class FreeWakeSimulation:
             particle_sigma=wake.particle_sigma.copy(),
             particle_age=wake.particle_age + dt,
         )
-        convert_oldest_rows(new, s.near_wake_age, s.panels_per_particle, self.core, s.particle_core_factor)
-        remove_old_particles(new, s.particle_max_age)
-        self._node_velocity = self._node_velocity[:, :new.nodes.shape[1]]
-        self.wake = new
-        res = self.solve(sec_new, dt)
-        self.time = t_new
-        self.section = sec_new
-        return res
+        return new
 
     def solve(self, sec: SectionState, dt: float | None) -> StepResult:
         """Bound circulation and loads for the current wake with the blades at ``sec``.

@@ -80,6 +80,11 @@ _OPTIONS: dict[str, Any] = {
                                              "returns steady + (perturbed - twin) loads: removes the aperiodic "
                                              "free-wake scatter from the response (one twin per worker, shared by "
                                              "the runs of an identification)"},
+    "perturbation_wake": {"type": "string", "enum": ["free", "reference"], "default": "free",
+                          "description": "with reference_subtraction: 'reference' moves the perturbed run's wake "
+                                         "with the twin's free-wake geometry (strengths respond to the motion, "
+                                         "the geometry perturbation is left out): no chaotic parting of the two "
+                                         "wakes, and cheaper; 'free' convects it freely"},
     "wake_update_interval": {"type": "integer", "minimum": 1, "default": 1,
                              "description": "full Biot-Savart update of the wake convection every this many steps; "
                                             "in between, lattice rows older than wake_update_fresh_revolutions move "
@@ -347,9 +352,11 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             return sim
         static = _static(start)
 
+        follow = self.options["perturbation_wake"] == "reference"
+
         def new_reference() -> ReferenceRun:
             return ReferenceRun(self.new_simulation(rotor, condition, static, time_step, wake=state["wake"].copy(),
-                                                    bound_gamma=state["bound_gamma"]), static)
+                                                    bound_gamma=state["bound_gamma"]), static, record_geometry=follow)
 
         # every identification run of a case starts from this wake at this step: one twin serves them all
         ref_key = (key, float(time_step))
@@ -360,7 +367,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             self._references[ref_key] = new_reference()
         steady = steady_loads(ds["force"].transpose("station", "component").values,
                               ds["moment"].transpose("station", "component").values, start.displacement.shape)
-        return TwinSimulation(sim, self._references[ref_key], new_reference, steady)
+        return TwinSimulation(sim, self._references[ref_key], new_reference, steady, follow_geometry=follow)
 
     def _dataset(self, rotor, condition, geom, sim, force, moment, gamma, alpha, induced, cl) -> xr.Dataset:
         r = geom.stations

@@ -38,11 +38,17 @@ class ReferenceRun:
         The steady deformation (all rates zero).
     """
 
-    def __init__(self, sim: FreeWakeSimulation, static: SectionMotion) -> None:
+    def __init__(self, sim: FreeWakeSimulation, static: SectionMotion, record_geometry: bool = False) -> None:
         self.sim = sim
         self.static = static
         self.times: list[float] = []
         self.loads: list[SectionLoads] = []
+        if record_geometry:
+            sim.record_geometry = []
+
+    def geometry(self, index: int) -> tuple[np.ndarray, np.ndarray]:
+        """Wake geometry of step ``index``: lattice nodes before, particle positions after the conversion."""
+        return self.sim.record_geometry[index]
 
     def loads_at(self, index: int, time: float) -> SectionLoads | None:
         """Loads of step ``index`` (0-based) at ``time`` (s); None if this run stepped at other times."""
@@ -73,14 +79,22 @@ class TwinSimulation:
         Makes a fresh, private :class:`ReferenceRun` (from the same wake).
     steady : SectionLoads
         The steady loads of the cached state.
+    follow_geometry : bool
+        The perturbed wake takes the twin's convected geometry at every step
+        instead of convecting freely (``perturbation_wake: reference``): the
+        two wakes cannot part chaotically, and the perturbed run skips the
+        wake convection, its most expensive part.  The twin must record its
+        geometry.
     """
 
     def __init__(self, perturbed: FreeWakeSimulation, reference: ReferenceRun,
-                 new_reference: Callable[[], ReferenceRun], steady: SectionLoads) -> None:
+                 new_reference: Callable[[], ReferenceRun], steady: SectionLoads,
+                 follow_geometry: bool = False) -> None:
         self.perturbed = perturbed
         self.reference = reference
         self._new_reference = new_reference
         self.steady = steady
+        self.follow_geometry = follow_geometry
         self._times: list[float] = []
 
     @property
@@ -89,14 +103,18 @@ class TwinSimulation:
 
     def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
         """Loads of all blades (rotating frames) at ``time`` (s) with the blades at ``motion``."""
-        a = self.perturbed.advance(time, motion)
         self._times.append(float(time))
-        b = self.reference.loads_at(len(self._times) - 1, time)
+        index = len(self._times) - 1
+        b = self.reference.loads_at(index, time)  # the twin first: its geometry may be followed
         if b is None:  # another time grid than the shared twin's: march a private one up to now
             self.reference = self._new_reference()
             for k, t in enumerate(self._times):
                 b = self.reference.loads_at(k, t)
-        return SectionLoads(self.steady.force + a.force - b.force, self.steady.moment + a.moment - b.moment)
+        if self.follow_geometry:
+            self.perturbed.follow_geometry = self.reference.geometry(index)
+        a = self.perturbed.advance(time, motion)
+        # the difference first: exactly the steady loads when the two runs agree
+        return SectionLoads(self.steady.force + (a.force - b.force), self.steady.moment + (a.moment - b.moment))
 
 
 def steady_loads(force: np.ndarray, moment: np.ndarray, shape: tuple[int, ...]) -> SectionLoads:
