@@ -11,8 +11,10 @@
   ``--chirp-seconds`` (default: the design of ``workflows/sharpe_hover_llfw.yaml``,
   8 multiblade coordinates + 1 validation run of 2 s) plus the unperturbed
   twin of the reference subtraction, one per worker, spread over the
-  single-threaded workers (the CPU time per step); the trim's further
-  iterations are frozen-wake solves, negligible.
+  single-threaded workers (the CPU time per step), for both
+  ``perturbation_wake`` modes (``reference``: the runs take the twin's
+  geometry and skip the convection; their cost per step is measured too);
+  the trim's further iterations are frozen-wake solves, negligible.
 
 Both wall-clock and process CPU time are reported (the cores may be shared).
 A log-log plot goes to ``bench/llfw_cost.png``.
@@ -61,6 +63,24 @@ def run(n_panels: int, azimuth: float, near: float, age: float, revs: float, fas
     return out, sim
 
 
+def follow_cost(sim, steps: int) -> float:
+    """CPU s per step of a run that takes ``sim``'s recorded geometry (``perturbation_wake: reference``)."""
+    import copy
+
+    follower = copy.deepcopy(sim)
+    sim.record_geometry = []
+    motion = SectionMotion.zeros(2, sim.geom.n_panels)
+    for _ in range(steps):
+        sim.step(motion, sim.time_step)
+    cpu = 0.0
+    for k in range(steps):
+        follower.follow_geometry = sim.record_geometry[k]
+        c0 = time.process_time()
+        follower.step(motion, sim.time_step)
+        cpu += time.process_time() - c0
+    return cpu / steps
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer panel counts in the panel sweep")
@@ -90,6 +110,9 @@ def main() -> None:
         print(f"  {rec[k, 0]:8.2f}   {int(rec[k, 1]):9d}   {sl[:, 2].mean():10.4f}   {sl[:, 3].mean():10.4f}")
     full_wall = rec[-spr // 2:, 2].mean()
     full_cpu = rec[-spr // 2:, 3].mean()
+    follow_cpu = follow_cost(sim, spr // 2)
+    print(f"perturbed run on the twin's geometry (perturbation_wake: reference): {follow_cpu:.4f} cpu s/step "
+          f"({follow_cpu / full_cpu:.2f} of a free step)")
     w = sim.wake
     wake_mb = sum(getattr(w, f).nbytes for f in w.__dataclass_fields__) / 1e6
 
@@ -110,12 +133,14 @@ def main() -> None:
 
     steps_steady = args.steady_revolutions * spr
     steps_run = args.chirp_seconds * OMEGA / np.radians(args.azimuth)
-    runs_per_worker = np.ceil(args.chirps / args.workers) + 1  # + the worker's twin
-    total = steps_steady * full_wall + runs_per_worker * steps_run * full_cpu
-    print(f"case estimate ({args.workers} workers): steady {steps_steady:.0f} steps x {full_wall:.3f} s (wall, "
-          f"all threads) + ({args.chirps} runs + {args.workers} twins) x {steps_run:.0f} steps over {args.workers} "
-          f"single-threaded workers x {full_cpu:.3f} s (cpu) -> {total:.0f} s; goal {GOAL_CASE_S:.0f} s: "
-          f"ratio {total / GOAL_CASE_S:.2f}")
+    runs_per_worker = np.ceil(args.chirps / args.workers)
+    for mode, run_cpu in (("free", full_cpu), ("reference", follow_cpu)):
+        # per worker: its runs, and its twin (a free run) marched once
+        total = steps_steady * full_wall + steps_run * (runs_per_worker * run_cpu + full_cpu)
+        print(f"case estimate ({args.workers} workers, perturbation_wake: {mode}): steady {steps_steady:.0f} steps x "
+              f"{full_wall:.3f} s (wall, all threads) + {args.chirps} runs of {steps_run:.0f} steps x {run_cpu:.3f} s "
+              f"(cpu) over {args.workers} single-threaded workers + a twin each -> {total:.0f} s; goal "
+              f"{GOAL_CASE_S:.0f} s: ratio {total / GOAL_CASE_S:.2f}")
 
     import matplotlib
 
