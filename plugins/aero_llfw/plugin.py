@@ -99,8 +99,9 @@ _OPTIONS: dict[str, Any] = {
 }
 
 
-#: Twins kept per plugin instance (each holds one wake, a few MB).
-_KEEP_REFERENCES = 4
+#: Twins kept per plugin instance (each holds a wake, and with perturbation_wake: reference the geometry
+#: of every step: 20-110 MB for the Sharpe runs).
+_KEEP_REFERENCES = 2
 
 
 def _thin_airfoil(alpha: np.ndarray, reynolds: np.ndarray, mach: np.ndarray):
@@ -351,7 +352,6 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         if not self.options["reference_subtraction"]:
             return sim
         static = _static(start)
-
         follow = self.options["perturbation_wake"] == "reference"
 
         def new_reference() -> ReferenceRun:
@@ -361,7 +361,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         # every identification run of a case starts from this wake at this step: one twin serves them all
         ref_key = (key, float(time_step))
         if ref_key not in self._references:
-            # a worker may take the runs of a few cases in turn: keep the latest few twins
+            # a worker may take the runs of two cases in turn: keep the latest twins
             while len(self._references) >= _KEEP_REFERENCES:
                 self._references.pop(next(iter(self._references)))
             self._references[ref_key] = new_reference()

@@ -36,6 +36,9 @@ class ReferenceRun:
         A simulation started from the reference wake with the blades at ``static``.
     static : SectionMotion
         The steady deformation (all rates zero).
+    record_geometry : bool
+        Keep the wake geometry of every step, for perturbed runs that follow it
+        (``perturbation_wake: reference``; about 20-100 kB a step).
     """
 
     def __init__(self, sim: FreeWakeSimulation, static: SectionMotion, record_geometry: bool = False) -> None:
