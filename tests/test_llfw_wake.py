@@ -97,9 +97,11 @@ def test_rotated_wake_is_rigid_rotation(short_run):
     np.testing.assert_array_equal(r.gamma, w.gamma)
 
 
-def test_particle_stretching_by_a_filament():
-    # Reference: straight line vortex Gamma along x, u = Gamma/(2 pi rho) e_theta; at (0, 1, 0) the
-    # gradient gives (alpha . grad) u = -Gamma/(2 pi) z for alpha = y (analytic derivative).  A square
+@pytest.mark.parametrize("alpha", [(0.0, 1.0, 0.0), (0.0, 0.6, 0.8)])
+def test_particle_stretching_by_a_filament(alpha):
+    # Reference: straight line vortex Gamma along x, u = Gamma/(2 pi) (0, -z, y) / rho^2; at (0, 1, 0)
+    # du_y/dz = du_z/dy = -Gamma/(2 pi), the other derivatives vanish, so (alpha . grad) u =
+    # -Gamma/(2 pi) (0, alpha_z, alpha_y) (analytic derivative; the kernel differentiates along alpha).  A square
     # ring of side 200 m stands in for the infinite line (other sides contribute < 1e-4); the forward
     # difference on the particle scale sigma/2 = 0.005 errs by O(sigma/rho) = 0.5 %.
     side, gamma = 200.0, 1.0
@@ -107,8 +109,9 @@ def test_particle_stretching_by_a_filament():
                        [[-side / 2, -side, 0.0], [side / 2, -side, 0.0]]]])
     state = wk.WakeState(nodes=nodes, gamma=np.full((1, 1, 1), gamma), row_age=np.zeros(2),
                          gamma_converted=np.zeros((1, 1)), particle_position=np.array([[0.0, 1.0, 0.0]]),
-                         particle_alpha=np.array([[0.0, 1.0, 0.0]]), particle_sigma=np.array([0.01]),
+                         particle_alpha=np.array([alpha]), particle_sigma=np.array([0.01]),
                          particle_age=np.zeros(1))
     core = wk.CoreModel(1e-3, 1.5e-5, 0.0)
     rate = wk.particle_stretching_rate(state, core)[0]
-    assert rate == pytest.approx([0.0, 0.0, -gamma / (2 * np.pi)], rel=1e-2, abs=2e-3)
+    assert rate == pytest.approx([0.0, -gamma / (2 * np.pi) * alpha[2], -gamma / (2 * np.pi) * alpha[1]],
+                                 rel=1e-2, abs=2e-3)

@@ -310,12 +310,13 @@ def particle_stretching_rate(state: WakeState, core: CoreModel, summation=None) 
     """``(alpha_p . grad) u`` at every particle (m^3/s^2), from particles and filaments.
 
     Particle sources use the analytic kernel gradient; filament sources a
-    forward difference of the filament velocity with the step ``sigma_p / 2``
-    (four evaluations per particle): the gradient is resolved only on the
-    particle's own scale, as the particle cannot represent finer structure
-    (evaluated point-wise, the thin-cored tip-vortex filament ending next to
-    a new particle gives gradients ~ Gamma / rc^2 and an unstable, spurious
-    stretching).
+    forward difference of the filament velocity along ``alpha_p`` with the
+    step ``sigma_p / 2`` (the stretching is the derivative along ``alpha_p``:
+    two evaluations per particle, not the four of a full gradient): the
+    gradient is resolved only on the particle's own scale, as the particle
+    cannot represent finer structure (evaluated point-wise, the thin-cored
+    tip-vortex filament ending next to a new particle gives gradients
+    ~ Gamma / rc^2 and an unstable, spurious stretching).
     """
     if state.n_particles == 0:
         return np.zeros((0, 3))
@@ -325,14 +326,14 @@ def particle_stretching_rate(state: WakeState, core: CoreModel, summation=None) 
     start, end, gam, rc = lattice_filaments(state, core)
     keep = gam != 0.0
     h = 0.5 * state.particle_sigma
-    offsets = np.concatenate([np.zeros((1, 3)), np.eye(3)])  # (4, 3)
-    pts = x[:, None, :] + offsets[None] * h[:, None, None]
+    strength = np.linalg.norm(al, axis=1)
+    direction = al / np.maximum(strength, 1e-300)[:, None]
+    pts = np.stack([x, x + h[:, None] * direction], axis=1)  # (p, 2, 3)
     if summation is not None:
         none = np.zeros((0, 3))
         u = summation.velocity(pts.reshape(-1, 3), start[keep], end[keep], gam[keep], rc[keep], none, none,
-                               np.zeros(0)).reshape(-1, 4, 3)
+                               np.zeros(0)).reshape(-1, 2, 3)
     else:
-        u = bs.filament_velocity(pts.reshape(-1, 3), start[keep], end[keep], gam[keep], rc[keep]).reshape(-1, 4, 3)
-    grad = (u[:, 1:] - u[:, :1]) / h[:, None, None]  # grad[p, j, i] = d u_i / d x_j
-    rate += np.einsum("pj,pji->pi", al, grad)
+        u = bs.filament_velocity(pts.reshape(-1, 3), start[keep], end[keep], gam[keep], rc[keep]).reshape(-1, 2, 3)
+    rate += (strength / h)[:, None] * (u[:, 1] - u[:, 0])
     return rate
