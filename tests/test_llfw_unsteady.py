@@ -68,15 +68,13 @@ def test_response_is_linear_in_amplitude(setup):
 
 def test_collective_motion_loads_blades_equally(setup):
     # Reference: symmetry of the hover rotor: with both blades moving alike (collective motion) the
-    # two blades' perturbation loads are equal -- exactly for a periodic wake.  The free wake is not
-    # periodic, so the blades respond about different instants of it: in the first half revolution
-    # they agree to 2 % of the peak; over 1.5 revolutions of this deliberately coarse wake (6 panels,
-    # 20 degree steps) to 15 % (measured 12 %), the noise floor the identification's coherence sees.
+    # two blades' perturbation loads are equal.  The wake of each blade is the other's turned by half a
+    # revolution, and every step of the scheme turns with it (the particle stretching is differenced
+    # along alpha, not along the hub axes), so they stay equal to round-off (measured 2e-12 of the peak;
+    # with axis-aligned differences the wakes parted by 5 %).
     plugin, rotor, cond, ds = setup
     r = _thrust_response(plugin, rotor, cond, ds, _twist_history(0.5, 10.0, 27))
-    peak = np.abs(r).max()
-    assert np.abs(r[:9, 0] - r[:9, 1]).max() < 0.02 * peak
-    assert np.abs(r[:, 0] - r[:, 1]).max() < 0.15 * peak
+    assert np.abs(r[:, 0] - r[:, 1]).max() < 1e-9 * np.abs(r).max()
 
 
 def test_slow_pitch_oscillation_follows_the_lift_curve(setup):
