@@ -80,7 +80,7 @@ _OPTIONS: dict[str, Any] = {
                                              "returns steady + (perturbed - twin) loads: removes the aperiodic "
                                              "free-wake scatter from the response (one twin per worker, shared by "
                                              "the runs of an identification)"},
-    "perturbation_wake": {"type": "string", "enum": ["free", "reference"], "default": "free",
+    "perturbation_wake": {"type": "string", "enum": ["free", "reference"], "default": "reference",
                           "description": "with reference_subtraction: 'reference' moves the perturbed run's wake "
                                          "with the twin's free-wake geometry (strengths respond to the motion, "
                                          "the geometry perturbation is left out): no chaotic parting of the two "
@@ -114,7 +114,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     """Lifting line on the quarter chord with a free vortex-lattice / vortex-particle wake."""
 
     name: ClassVar[str] = "llfw"
-    version: ClassVar[str] = "0.1.0"
+    version: ClassVar[str] = "0.2.0"
     options_schema: ClassVar[dict[str, Any]] = {
         "type": "object",
         "additionalProperties": False,
