@@ -20,17 +20,16 @@ models:
     plugin: llfw
     # The paper's wake (sec. 5) is a 4-revolution vortex lattice, 4 panels merged per particle and particles
     # dropped at 8 revolutions.  This study keeps the method and merging rule with a shorter wake and coarser
-    # steps: about 90 s a case on 2 cores (the paper's wake length at this resolution 240 s, 12 panels and
-    # 10 deg steps about 1 400 s; docs/benchmarks.md).  The longer wake also identifies worse here: the
-    # integral coherence of the lag coordinates halves (docs/llfw.md).
+    # steps: about 40 s a case on 2 cores (12 panels and 10 deg steps about 450 s; docs/benchmarks.md).
+    # With free perturbed wakes the paper's wake length identified worse here: the integral coherence of the
+    # lag coordinates halved (docs/llfw.md).
     n_panels: 8                      # spanwise lifting-line panels
     azimuth_step: 15                 # degree, steady free-wake march
     near_wake_revolutions: 2         # vortex lattice kept for 2 revolutions (paper: 4)
     panels_per_particle: 4           # 4 lattice panels merged into one vortex particle (paper: 4)
     particle_max_age_revolutions: 4  # particles dropped after 4 revolutions (paper: 8)
     # identification runs: the perturbed wake moves with the unperturbed twin's free-wake geometry, so the
-    # two wakes cannot part chaotically (measured at 6 deg: validation error 0.31 -> 0.12, integral coherence
-    # of the lag coordinates 34 -> 56 Hz; docs/llfw.md)
+    # two wakes cannot part chaotically (the plugin's default; docs/llfw.md)
     perturbation_wake: reference
   structure:
     plugin: timoshenko
