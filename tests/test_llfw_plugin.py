@@ -134,12 +134,11 @@ def test_perturbation_wake_follows_the_twin():
         np.testing.assert_array_equal(rest.advance(k * dt, SectionMotion.zeros(2, 6)).force, f0)
     rot = np.zeros((2, 6, 3))
     rot[..., 0] = np.radians(0.5)
-    moved = plugin.simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
+    moved = plugin.simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)  # replays the twin of `rest`
     for k in range(1, 16):
         lo = moved.advance(k * dt, SectionMotion(np.zeros((2, 6, 3)), rot))
-        twin = moved.reference.sim.wake if moved.reference.sim.time == moved.perturbed.time else None
-        if twin is not None:
-            np.testing.assert_array_equal(moved.perturbed.wake.nodes[:, 1:], twin.nodes[:, 1:])
-            np.testing.assert_array_equal(moved.perturbed.wake.particle_position, twin.particle_position)
+    twin = moved.reference.sim.wake  # marched by `rest` to the same 15 steps
+    np.testing.assert_array_equal(moved.perturbed.wake.nodes[:, 1:], twin.nodes[:, 1:])
+    np.testing.assert_array_equal(moved.perturbed.wake.particle_position, twin.particle_position)
     assert moved.perturbed.wake.n_particles > 0
     assert np.all(lo.force[:, -3:, 2] > f0[:, -3:, 2])  # more pitch, more lift

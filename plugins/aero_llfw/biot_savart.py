@@ -122,7 +122,9 @@ def _particle_term(x, y, z, px, py, pz, qx, qy, qz, s2, s25):  # pragma: no cove
 
 # The velocity kernels take two targets per pass over the sources (unroll and jam): each source is
 # loaded once for both, and the two independent chains keep the vector units busier (+10 %).  An odd
-# last target is computed twice and added once.
+# last target is computed twice and added once.  The two loops are written out rather than made from
+# one template: a kernel built by a closure over the term function, with the sources as a tuple, lost
+# the vectorisation (filament 1.7e8 against 9e8 interactions/s) and numba's on-disk cache.
 
 def _filament_kernel_py(tx, ty, tz, ax, ay, az, r0x, r0y, r0z, gam, core4, ux, uy, uz):  # pragma: no cover
     nt = tx.size
@@ -405,27 +407,11 @@ def _influence_kernel(targets, start, end, core, out):  # pragma: no cover
         r0x = end[k, 0] - start[k, 0]
         r0y = end[k, 1] - start[k, 1]
         r0z = end[k, 2] - start[k, 2]
-        l2 = r0x * r0x + r0y * r0y + r0z * r0z
-        core4 = (core[k] * core[k] * l2) ** 2
+        core4 = max((core[k] * core[k] * (r0x * r0x + r0y * r0y + r0z * r0z)) ** 2, 1e-300)
         for i in range(nt):
-            r1x = targets[i, 0] - start[k, 0]
-            r1y = targets[i, 1] - start[k, 1]
-            r1z = targets[i, 2] - start[k, 2]
-            r2x = r1x - r0x
-            r2y = r1y - r0y
-            r2z = r1z - r0z
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-            n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-            d1 = r0x * r1x + r0y * r1y + r0z * r1z
-            d2 = r0x * r2x + r0y * r2y + r0z * r2z
-            f = (d1 * n2 - d2 * n1) / (FOUR_PI * (n1 * n2 * np.sqrt(c2 * c2 + core4) + 1e-300))
-            out[i, k, 0] = f * cx
-            out[i, k, 1] = f * cy
-            out[i, k, 2] = f * cz
+            out[i, k, 0], out[i, k, 1], out[i, k, 2] = _filament_term(
+                targets[i, 0], targets[i, 1], targets[i, 2], start[k, 0], start[k, 1], start[k, 2],
+                r0x, r0y, r0z, 1.0 / FOUR_PI, core4)
 
 
 def filament_influence(targets: np.ndarray, start: np.ndarray, end: np.ndarray,

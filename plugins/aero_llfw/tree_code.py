@@ -29,7 +29,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from .biot_savart import FOUR_PI
+from .biot_savart import FOUR_PI, _filament_term, _particle_term
 
 __all__ = ["TreeSummation", "build_tree", "tree_velocity"]
 
@@ -199,34 +199,14 @@ def tree_velocity(targets, kind, ea, eb, es1, es2, perm, start, count, child, ce
                 s0 = start[nd]
                 for k in range(s0, s0 + count[nd]):
                     if kind[k] == 0:
-                        r1x = x - ea[k, 0]
-                        r1y = y - ea[k, 1]
-                        r1z = z - ea[k, 2]
-                        r2x = r1x - eb[k, 0]
-                        r2y = r1y - eb[k, 1]
-                        r2z = r1z - eb[k, 2]
-                        cx = r1y * r2z - r1z * r2y
-                        cy = r1z * r2x - r1x * r2z
-                        cz = r1x * r2y - r1y * r2x
-                        c2 = cx * cx + cy * cy + cz * cz
-                        n1 = np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-                        n2 = np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-                        d1 = eb[k, 0] * r1x + eb[k, 1] * r1y + eb[k, 2] * r1z
-                        d2 = eb[k, 0] * r2x + eb[k, 1] * r2y + eb[k, 2] * r2z
-                        f = es1[k] * (d1 * n2 - d2 * n1) / (n1 * n2 * np.sqrt(c2 * c2 + es2[k]) + 1e-300)
-                        ux += f * cx
-                        uy += f * cy
-                        uz += f * cz
+                        fx, fy, fz = _filament_term(x, y, z, ea[k, 0], ea[k, 1], ea[k, 2], eb[k, 0], eb[k, 1],
+                                                    eb[k, 2], es1[k], es2[k])
                     else:
-                        qx = x - ea[k, 0]
-                        qy = y - ea[k, 1]
-                        qz = z - ea[k, 2]
-                        rr = qx * qx + qy * qy + qz * qz
-                        inv = 1.0 / (rr + es1[k])
-                        f = (rr + es2[k]) * inv * inv * np.sqrt(inv)
-                        ux += f * (eb[k, 1] * qz - eb[k, 2] * qy)
-                        uy += f * (eb[k, 2] * qx - eb[k, 0] * qz)
-                        uz += f * (eb[k, 0] * qy - eb[k, 1] * qx)
+                        fx, fy, fz = _particle_term(x, y, z, ea[k, 0], ea[k, 1], ea[k, 2], eb[k, 0], eb[k, 1],
+                                                    eb[k, 2], es1[k], es2[k])
+                    ux += fx
+                    uy += fy
+                    uz += fz
                 continue
             for o in range(8):
                 ch = child[nd, o]
@@ -291,7 +271,8 @@ class TreeSummation:
         ea = np.ascontiguousarray(np.concatenate([start, position]))
         eb = np.ascontiguousarray(np.concatenate([r0, alpha / FOUR_PI]))
         es1 = np.concatenate([gamma / FOUR_PI, sigma**2])
-        es2 = np.concatenate([(core * length) ** 4, 2.5 * sigma**2])
+        # (rc |r0|)^4 floored as in biot_savart.filament_velocity: 0 / tiny on a singular line's axis
+        es2 = np.concatenate([np.maximum((core * length) ** 4, 1e-300), 2.5 * sigma**2])
         # far field: (1/4pi) folded into the moments
         perm, st, cnt, child, n_nodes = build_tree(pos, self.leaf_size)
         cen, mono, dip, rad = _moments(pos, vec / FOUR_PI, weight, size, perm, st, cnt, n_nodes)
