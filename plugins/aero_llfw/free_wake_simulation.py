@@ -9,7 +9,9 @@ One step ``t_k -> t_k+1``:
 2. stretch the particles, ``d alpha/dt = (alpha . grad) u`` (explicit Euler);
 3. emit a new node row at the blades' lifting lines, age the rows;
 4. turn ring rows older than the near-wake age into particles and drop
-   particles older than their maximum age;
+   particles older than their maximum age or deeper below the disk than the
+   far-wake depth; attach the far-wake closure (:mod:`rotorstab_llfw.far_wake`)
+   below the kept wake, its strength from the bound circulation;
 5. solve the bound circulation at ``t_k+1`` (nonlinear, with the polar) and
    evaluate the section loads.
 
@@ -29,12 +31,14 @@ import numpy as np
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
 
 from . import biot_savart as bs
+from .far_wake import VortexCylinder, momentum_strength
 from .lifting_line import BladeGeometry, SectionState, angle_of_attack, relative_velocity, section_loads, section_state
 from .wake import (
     CoreModel,
     WakeState,
     convert_oldest_rows,
     particle_stretching_rate,
+    remove_far_particles,
     remove_old_particles,
     wake_velocity,
 )
@@ -59,6 +63,14 @@ class WakeSettings:
     non_circulatory: bool
     update_interval: int = 1
     fresh_age: float = 0.0
+    #: depth below the disk (m) where particles are removed and the far-wake cylinder starts; None: neither
+    far_wake_depth: float | None = None
+    #: radius of the far-wake cylinder (m)
+    far_wake_radius: float = 0.0
+    #: age (s) after which particles leave free convection for the far-wake descent, blended over
+    #: ``far_wake_blend`` (s); None: all particles free
+    free_age: float | None = None
+    far_wake_blend: float = 0.0
 
 
 @dataclass
@@ -134,6 +146,12 @@ class FreeWakeSimulation:
         #: if set: the convected geometry of this step, taken from a reference run instead of
         #: convecting this wake (see ``TwinSimulation``, ``perturbation_wake: reference``)
         self.follow_geometry: tuple[np.ndarray, np.ndarray] | None = None
+        #: the far-wake closure follows the bound circulation and the kept wake at every step; False
+        #: holds it at the start wake's (for perturbation runs: the far wake, many revolutions of
+        #: convection below the disk, does not respond within the identification band)
+        self.update_far_wake = True
+        #: particles have reached the far-wake depth: the kept wake is complete
+        self.wake_reached_depth = False
 
     # -- the AeroSimulation protocol -------------------------------------------
     def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
@@ -163,6 +181,10 @@ class FreeWakeSimulation:
         nodes_before = new.nodes.copy() if self.record_geometry is not None else None
         convert_oldest_rows(new, s.near_wake_age, s.panels_per_particle, self.core, s.particle_core_factor)
         remove_old_particles(new, s.particle_max_age)
+        if s.far_wake_depth is not None:
+            self.wake_reached_depth |= remove_far_particles(new, s.far_wake_depth) > 0
+            if self.update_far_wake:
+                new.far_wake = self._far_wake(new)
         if followed is not None:
             # every particle where the reference has it, also those just made (at the impulse centre
             # of this run's strengths, which for a group of small net circulation can lie far from the
@@ -179,6 +201,48 @@ class FreeWakeSimulation:
         self.time = t_new
         self.section = sec_new
         return res
+
+    def _particle_convection(self, wake: WakeState):
+        """Weight of free convection of each particle (1 free, 0 prescribed) and the blending function.
+
+        Free near wake, prescribed far wake (Landgrebe 1972; Bhagwat & Leishman
+        2001): past ``free_age`` the particles descend with the far-wake
+        slipstream's tip-vortex speed ``gamma / 2`` (momentum theory: the
+        induced velocity at the disk; Landgrebe's far-wake descent rate
+        ``sqrt(C_T / 2) Omega R`` is the same), blended linearly into it over
+        ``far_wake_blend``.  Left free, the old turns of a truncated hover wake
+        slow down, bunch and spread into a ring a radius or so below the
+        rotor, and the inflow follows how long the wake is kept.
+        """
+        s = self.settings
+        n = wake.n_particles
+        if s.free_age is None or wake.far_wake is None:
+            return np.ones(n), lambda u: u
+        free = np.clip(1.0 - (wake.particle_age - s.free_age) / max(s.far_wake_blend, 1e-300), 0.0, 1.0)
+        descent = self._free_stream() + np.array([0.0, 0.0, -0.5 * wake.far_wake.strength])
+
+        def blend(u: np.ndarray) -> np.ndarray:
+            return np.where(free[:, None] > 0.0, free[:, None] * u, 0.0) + (1.0 - free[:, None]) * descent
+
+        return free, blend
+
+    def _far_wake(self, wake: WakeState) -> VortexCylinder:
+        """The closure below ``wake``: at the far-wake depth, or at the wake's lowest point above it.
+
+        While the young wake of a start from rest has not reached the depth,
+        the cylinder continues it from its lowest point, so that the marching
+        starts from a closed slipstream.
+        """
+        s = self.settings
+        top = -s.far_wake_depth
+        if not self.wake_reached_depth:
+            top = max(top, float(wake.nodes[..., 2].min()))
+            if wake.n_particles:
+                top = max(-s.far_wake_depth, min(top, float(wake.particle_position[:, 2].min())))
+        strength = momentum_strength(self.bound_gamma, self.geom.edges, self.condition.rotor_speed,
+                                     s.far_wake_radius)
+        return VortexCylinder(top=top, radius=s.far_wake_radius, strength=strength,
+                              rotor_radius=float(self.geom.edges[-1]))
 
     def _followed(self, sec_new: SectionState, dt: float, nodes: np.ndarray) -> WakeState:
         """The wake after a step on the reference run's convected lattice, with this run's strengths.
@@ -197,7 +261,9 @@ class FreeWakeSimulation:
             raise ValueError("the followed geometry does not match this wake (another run's steps?)")
         alpha = wake.particle_alpha
         if s.particle_stretching and wake.n_particles:
-            alpha = alpha + dt * particle_stretching_rate(wake, self.core, self.summation)
+            free = self._particle_convection(wake)[0]
+            alpha = alpha + dt * free[:, None] * particle_stretching_rate(wake, self.core, self.summation,
+                                                                         where=free > 0.0)
         return WakeState(
             nodes=np.concatenate([sec_new.nodes_inertial[:, None], nodes[:, 1:]], axis=1),
             gamma=np.concatenate([self.bound_gamma[:, None], wake.gamma], axis=1),
@@ -207,6 +273,7 @@ class FreeWakeSimulation:
             particle_alpha=alpha,
             particle_sigma=wake.particle_sigma.copy(),
             particle_age=wake.particle_age + dt,
+            far_wake=wake.far_wake,
         )
 
     def _convected(self, sec_new: SectionState, dt: float) -> WakeState:
@@ -227,14 +294,19 @@ class FreeWakeSimulation:
         else:
             young = np.broadcast_to((wake.row_age <= s.fresh_age)[None, :, None], (nb, nrow, nn)).ravel()
             fresh = np.concatenate([young, np.ones(wake.n_particles, bool)])
+        free, blend = self._particle_convection(wake)
+        fresh[n_nodes:] &= free > 0.0  # particles in the prescribed far wake need no Biot-Savart sum
         u0 = np.empty_like(pts)
         u0[fresh] = wake_velocity(wake, pts[fresh], self.core, self.summation) + self._free_stream()
         if not full:
             u0[:n_nodes][~fresh[:n_nodes]] = cache.reshape(-1, 3)[~fresh[:n_nodes]]
+        u0[n_nodes:] = blend(u0[n_nodes:])
         stretch = None
         if full and s.particle_stretching and wake.n_particles:
-            # the stretching skipped on stale steps is applied here (explicit Euler over those steps)
-            stretch = (1 + self._stale_steps) * particle_stretching_rate(wake, self.core, self.summation)
+            # the stretching skipped on stale steps is applied here (explicit Euler over those steps);
+            # none in the prescribed far wake, which translates rigidly
+            stretch = (1 + self._stale_steps) * free[:, None] * particle_stretching_rate(
+                wake, self.core, self.summation, where=free > 0.0)
         if s.integration == "heun":
             pred = WakeState(
                 nodes=np.concatenate([sec_new.nodes_inertial[:, None],
@@ -246,10 +318,13 @@ class FreeWakeSimulation:
                 particle_alpha=wake.particle_alpha if stretch is None else wake.particle_alpha + dt * stretch,
                 particle_sigma=wake.particle_sigma,
                 particle_age=wake.particle_age + dt,
+                far_wake=wake.far_wake,
             )
-            u_eff = u0.copy()
-            u1 = wake_velocity(pred, (pts + dt * u0)[fresh], self.core, self.summation) + self._free_stream()
-            u_eff[fresh] = 0.5 * (u0[fresh] + u1)
+            u1 = np.empty_like(pts)
+            u1[fresh] = wake_velocity(pred, (pts + dt * u0)[fresh], self.core, self.summation) + self._free_stream()
+            u1[~fresh] = u0[~fresh]
+            u1[n_nodes:] = blend(u1[n_nodes:])
+            u_eff = 0.5 * (u0 + u1)
         elif s.integration == "euler":
             u_eff = u0
         else:
@@ -269,6 +344,7 @@ class FreeWakeSimulation:
             particle_alpha=wake.particle_alpha if stretch is None else wake.particle_alpha + dt * stretch,
             particle_sigma=wake.particle_sigma.copy(),
             particle_age=wake.particle_age + dt,
+            far_wake=wake.far_wake,
         )
         return new
 

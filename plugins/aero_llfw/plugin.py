@@ -41,6 +41,19 @@ _OPTIONS: dict[str, Any] = {
                             "description": "adjacent spanwise lattice panels merged into one particle"},
     "particle_max_age_revolutions": {"type": "number", "minimum": 0, "default": 8.0,
                                      "description": "particles older than this are removed (revolutions)"},
+    "far_wake": {"type": "string", "enum": ["cylinder", "none"], "default": "cylinder",
+                 "description": "hover far-wake closure: particles deeper than far_wake_depth are removed and a "
+                                "semi-infinite vortex cylinder of momentum-theory strength continues the wake "
+                                "below (docs/llfw.md); none: the wake ends where particles reach their age limit"},
+    "far_wake_depth": {"type": "number", "exclusiveMinimum": 0, "default": 2.0,
+                       "description": "depth below the disk where the free wake ends and the far-wake cylinder "
+                                      "starts (rotor radii)"},
+    "free_wake_revolutions": {"type": "number", "minimum": 0, "default": 3.0,
+                              "description": "with far_wake: cylinder, particles older than this leave free "
+                                             "convection and descend with the far-wake slipstream, blended over "
+                                             "one revolution (revolutions)"},
+    "far_wake_contraction": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.78,
+                             "description": "far-wake cylinder radius over the rotor radius (Landgrebe 1972: 0.78)"},
     "particle_core_factor": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
                              "description": "particle core size over the size of its panel group (1)"},
     "particle_stretching": {"type": "boolean", "default": True,
@@ -186,9 +199,10 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             return _thin_airfoil, 2.0 * np.pi
         return polar.coefficients, float(polar.lift_slope)
 
-    def _settings(self, condition: OperatingCondition) -> WakeSettings:
+    def _settings(self, rotor: Rotor, condition: OperatingCondition) -> WakeSettings:
         o = self.options
         rev = 2.0 * np.pi / condition.rotor_speed
+        radius = float(rotor.radius)
         return WakeSettings(
             near_wake_age=float(o["near_wake_revolutions"]) * rev,
             particle_max_age=float(o["particle_max_age_revolutions"]) * rev,
@@ -201,6 +215,10 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             non_circulatory=bool(o["non_circulatory"]),
             update_interval=int(o["wake_update_interval"]),
             fresh_age=float(o["wake_update_fresh_revolutions"]) * rev,
+            far_wake_depth=None if o["far_wake"] == "none" else float(o["far_wake_depth"]) * radius,
+            far_wake_radius=float(o["far_wake_contraction"]) * radius,
+            free_age=None if o["far_wake"] == "none" else float(o["free_wake_revolutions"]) * rev,
+            far_wake_blend=rev,
         )
 
     def _core(self, rotor: Rotor, geom: BladeGeometry, condition: OperatingCondition) -> CoreModel:
@@ -221,7 +239,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         geom = self._geometry(rotor)
         coeffs, slope = self._airfoil(rotor)
         return FreeWakeSimulation(geom, condition, coeffs, slope, self._core(rotor, geom, condition),
-                                  self._settings(condition), time_step, _all_blades(motion, rotor.blades),
+                                  self._settings(rotor, condition), time_step, _all_blades(motion, rotor.blades),
                                   wake=wake, bound_gamma=bound_gamma, summation=self._summation())
 
     # -- role methods ------------------------------------------------------------
@@ -317,7 +335,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
                 rev_means.append(mean)
                 thrust_rev.append(float(rotor.blades * np.mean(mean[0][..., 2] @ geom.width)))
                 revs = step / steps_rev
-                if len(thrust_rev) >= 2 and revs >= min_revs:
+                if len(thrust_rev) >= 2 and revs >= min_revs and _wake_complete(sim):
                     change = abs(thrust_rev[-1] - thrust_rev[-2]) / max(abs(thrust_rev[-1]), 1e-12)
                     if change <= float(o["steady_tolerance"]):
                         converged = True
@@ -363,6 +381,8 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             sim.wake.gamma[:, 0] = res.gamma
             sim.wake.gamma_converted = w_ref.gamma_converted * new_ratio[:, None]
             sim.wake.particle_alpha = w_ref.particle_alpha * new_ratio.mean()
+            if w_ref.far_wake is not None:  # momentum theory: gamma ~ sqrt(thrust) ~ sqrt(circulation)
+                sim.wake.far_wake = w_ref.far_wake.scaled(np.sqrt(new_ratio.mean()))
             done = np.abs(new_ratio - ratio).max() < 1e-12
             ratio = new_ratio
             if done:
@@ -407,14 +427,17 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         start = _all_blades(motion, rotor.blades)
         sim = self.new_simulation(rotor, condition, start, time_step, wake=state.wake.copy(),
                                   bound_gamma=state.bound_gamma)
+        sim.update_far_wake = False  # the far wake does not respond within the identification band
         if not self.options["reference_subtraction"]:
             return sim
         static = _static(start)
         follow = self.options["perturbation_wake"] == "reference"
 
         def new_reference() -> ReferenceRun:
-            return ReferenceRun(self.new_simulation(rotor, condition, static, time_step, wake=state.wake.copy(),
-                                                    bound_gamma=state.bound_gamma), static, record_geometry=follow)
+            twin = self.new_simulation(rotor, condition, static, time_step, wake=state.wake.copy(),
+                                       bound_gamma=state.bound_gamma)
+            twin.update_far_wake = False
+            return ReferenceRun(twin, static, record_geometry=follow)
 
         # every identification run of a case starts from this state at this step: one twin serves them all
         twin = self._twins.get((key, float(time_step)), new_reference)
@@ -455,6 +478,11 @@ class LiftingLineFreeWake(AerodynamicFidelity):
             },
             attrs={"plugin": self.name, "plugin_version": self.version},
         )
+
+
+def _wake_complete(sim: FreeWakeSimulation) -> bool:
+    """The kept wake reaches down to the far-wake depth (always true without a far-wake closure)."""
+    return sim.settings.far_wake_depth is None or sim.wake_reached_depth
 
 
 def _all_blades(motion: SectionMotion, n_blade: int) -> SectionMotion:

@@ -37,8 +37,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import biot_savart as bs
+from .far_wake import VortexCylinder
 
-__all__ = ["WakeState", "CoreModel", "lattice_filaments", "convert_oldest_rows", "wake_velocity"]
+__all__ = ["WakeState", "CoreModel", "lattice_filaments", "source_filaments", "convert_oldest_rows",
+           "remove_far_particles", "wake_velocity"]
 
 
 @dataclass
@@ -93,6 +95,8 @@ class WakeState:
         Particle positions (m) and vector strengths (m^3/s).
     particle_sigma, particle_age : ndarray (p,)
         Particle core sizes (m) and ages since emission from the blade (s).
+    far_wake : VortexCylinder or None
+        The far-wake closure below the kept wake (:mod:`rotorstab_llfw.far_wake`).
     """
 
     nodes: np.ndarray
@@ -103,6 +107,7 @@ class WakeState:
     particle_alpha: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     particle_sigma: np.ndarray = field(default_factory=lambda: np.zeros(0))
     particle_age: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    far_wake: VortexCylinder | None = None
 
     @classmethod
     def start(cls, blade_nodes: np.ndarray) -> WakeState:
@@ -112,7 +117,8 @@ class WakeState:
                    gamma_converted=np.zeros((nb, nn - 1)))
 
     def copy(self) -> WakeState:
-        return WakeState(*(np.array(getattr(self, f)) for f in self.__dataclass_fields__))
+        arrays = {f: np.array(getattr(self, f)) for f in self.__dataclass_fields__ if f != "far_wake"}
+        return WakeState(**arrays, far_wake=self.far_wake)  # the cylinder is immutable
 
     @property
     def n_rings(self) -> int:
@@ -286,17 +292,38 @@ def remove_old_particles(state: WakeState, max_age: float) -> int:
     return dropped
 
 
+def remove_far_particles(state: WakeState, depth: float) -> int:
+    """Drop particles more than ``depth`` (m) below the disk plane, in place; returns how many."""
+    keep = state.particle_position[:, 2] >= -depth
+    dropped = int((~keep).sum())
+    if dropped:
+        state.particle_position = state.particle_position[keep]
+        state.particle_alpha = state.particle_alpha[keep]
+        state.particle_sigma = state.particle_sigma[keep]
+        state.particle_age = state.particle_age[keep]
+    return dropped
+
+
+def source_filaments(state: WakeState, core: CoreModel,
+                     bound_gamma_zero: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The nonzero filaments of the lattice (:func:`lattice_filaments`) and of the far-wake closure."""
+    start, end, gam, rc = lattice_filaments(state, core, bound_gamma_zero)
+    if state.far_wake is not None and state.far_wake.strength != 0.0:
+        far = state.far_wake.filaments()
+        start, end, gam, rc = (np.concatenate([a, b]) for a, b in zip((start, end, gam, rc), far, strict=True))
+    keep = gam != 0.0
+    return start[keep], end[keep], gam[keep], rc[keep]
+
+
 def wake_velocity(state: WakeState, targets: np.ndarray, core: CoreModel, summation=None,
                   bound_gamma_zero: bool = False) -> np.ndarray:
-    """Velocity (m/s) induced by the whole wake (lattice incl. bound vortices, and particles) at ``targets``.
+    """Velocity (m/s) induced by the whole wake (lattice incl. bound vortices, particles, far wake) at ``targets``.
 
     ``summation`` is an optional fast-summation object with a method
     ``velocity(targets, start, end, gamma, core, position, alpha, sigma)``;
     default the direct sums.
     """
-    start, end, gam, rc = lattice_filaments(state, core, bound_gamma_zero)
-    keep = gam != 0.0
-    start, end, gam, rc = start[keep], end[keep], gam[keep], rc[keep]
+    start, end, gam, rc = source_filaments(state, core, bound_gamma_zero)
     if summation is not None:
         return summation.velocity(targets, start, end, gam, rc, state.particle_position, state.particle_alpha,
                                   state.particle_sigma)
@@ -306,8 +333,12 @@ def wake_velocity(state: WakeState, targets: np.ndarray, core: CoreModel, summat
     return u
 
 
-def particle_stretching_rate(state: WakeState, core: CoreModel, summation=None) -> np.ndarray:
+def particle_stretching_rate(state: WakeState, core: CoreModel, summation=None,
+                             where: np.ndarray | None = None) -> np.ndarray:
     """``(alpha_p . grad) u`` at every particle (m^3/s^2), from particles and filaments.
+
+    ``where`` (bool, per particle) restricts the evaluation to some
+    particles; the others get zero.
 
     Particle sources use the analytic kernel gradient; filament sources a
     forward difference of the filament velocity along ``alpha_p`` with the
@@ -318,22 +349,25 @@ def particle_stretching_rate(state: WakeState, core: CoreModel, summation=None) 
     tip-vortex filament ending next to a new particle gives gradients
     ~ Gamma / rc^2 and an unstable, spurious stretching).
     """
-    if state.n_particles == 0:
-        return np.zeros((0, 3))
-    x = state.particle_position
-    al = state.particle_alpha
-    _, rate = bs.particle_stretching(x, al, state.particle_sigma)
-    start, end, gam, rc = lattice_filaments(state, core)
-    keep = gam != 0.0
-    h = 0.5 * state.particle_sigma
+    out = np.zeros((state.n_particles, 3))
+    if where is None:
+        where = np.ones(state.n_particles, bool)
+    if not where.any():
+        return out
+    x = state.particle_position[where]
+    al = state.particle_alpha[where]
+    sigma = state.particle_sigma[where]
+    _, rate = bs.particle_stretching(state.particle_position, state.particle_alpha, state.particle_sigma, x, al)
+    start, end, gam, rc = source_filaments(state, core)
+    h = 0.5 * sigma
     strength = np.linalg.norm(al, axis=1)
     direction = al / np.maximum(strength, 1e-300)[:, None]
     pts = np.stack([x, x + h[:, None] * direction], axis=1)  # (p, 2, 3)
     if summation is not None:
         none = np.zeros((0, 3))
-        u = summation.velocity(pts.reshape(-1, 3), start[keep], end[keep], gam[keep], rc[keep], none, none,
-                               np.zeros(0)).reshape(-1, 2, 3)
+        u = summation.velocity(pts.reshape(-1, 3), start, end, gam, rc, none, none, np.zeros(0)).reshape(-1, 2, 3)
     else:
-        u = bs.filament_velocity(pts.reshape(-1, 3), start[keep], end[keep], gam[keep], rc[keep]).reshape(-1, 2, 3)
+        u = bs.filament_velocity(pts.reshape(-1, 3), start, end, gam, rc).reshape(-1, 2, 3)
     rate += (strength / h)[:, None] * (u[:, 1] - u[:, 0])
-    return rate
+    out[where] = rate
+    return out

@@ -1,0 +1,52 @@
+"""The hover far-wake closure of the llfw plugin: the vortex cylinder against its closed forms."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from rotorstab_llfw import biot_savart as bs
+from rotorstab_llfw.far_wake import VortexCylinder, momentum_strength
+
+R = 0.9615
+CYL = VortexCylinder(top=-2.0 * R, radius=0.78 * R, strength=6.5, rotor_radius=R)
+
+
+def _velocity(cyl: VortexCylinder, points: np.ndarray) -> np.ndarray:
+    return bs.filament_velocity(points, *cyl.filaments())
+
+
+@pytest.mark.parametrize("height", [0.5, 1.0, 2.0, 4.0])
+def test_axial_velocity_on_the_axis_above_a_semi_infinite_cylinder(height):
+    # Reference: Biot-Savart integral of a semi-infinite cylinder of azimuthal vorticity gamma,
+    # radius a, on its axis at a height h above its end (Branlard & Gaunaa 2015, eq. 15; the
+    # solenoid of elementary magnetostatics): u_z = -gamma/2 (1 - h / sqrt(h^2 + a^2)).
+    h = height * R
+    point = np.array([[0.0, 0.0, CYL.top + h]])
+    exact = -0.5 * CYL.strength * (1.0 - h / np.hypot(h, CYL.radius))
+    u = _velocity(CYL, point)[0]
+    # tolerance 0.3 % of gamma (the scale of the inflow it adds): 24-sided rings, strips from 0.05 R
+    assert u[2] == pytest.approx(exact, abs=3e-3 * CYL.strength)
+    assert np.hypot(u[0], u[1]) < 1e-9 * CYL.strength
+
+
+@pytest.mark.parametrize("depth", [0.0, 0.5, 1.0])
+def test_axial_velocity_on_the_axis_inside(depth):
+    # Reference: same closed form below the end, u_z = -gamma/2 (1 + h / sqrt(h^2 + a^2)) at a depth
+    # h below it: gamma/2 at the end plane's centre, tending to gamma (the infinite solenoid).
+    # (The strips grow with depth: the closure is meant for the field above it, where the free
+    # wake and the blades are; no particle lives inside it.)
+    h = depth * R
+    exact = -0.5 * CYL.strength * (1.0 + h / np.hypot(h, CYL.radius))
+    u = _velocity(CYL, np.array([[0.0, 0.0, CYL.top - h]]))[0, 2]
+    assert u == pytest.approx(exact, abs=3e-3 * CYL.strength)
+
+
+def test_momentum_strength_of_uniform_circulation():
+    # Reference: momentum theory, T = rho pi R_w^2 w_inf^2 with w_inf = gamma, and Kutta-Joukowski
+    # thrust of uniform circulation Gamma on N blades from r0 to R: T = N rho Omega Gamma (R^2 - r0^2)/2.
+    n_blade, gamma_b, omega, r0, rw = 2, 1.5, 104.72, 0.091, 0.78 * R
+    edges = np.linspace(r0, R, 9)
+    strength = momentum_strength(np.full((n_blade, 8), gamma_b), edges, omega, rw)
+    thrust_over_rho = n_blade * omega * gamma_b * (R**2 - r0**2) / 2.0
+    assert strength == pytest.approx(np.sqrt(thrust_over_rho / (np.pi * rw**2)), rel=1e-12)
+    assert momentum_strength(np.full((n_blade, 8), -gamma_b), edges, omega, rw) == 0.0
