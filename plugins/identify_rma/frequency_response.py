@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
-__all__ = ["welch_spectra", "h1_estimate", "h1_columns", "h1_lines"]
+__all__ = ["welch_spectra", "h1_estimate", "h1_columns", "h1_lines", "transient_columns", "predict_with_response"]
 
 
 def welch_spectra(
@@ -255,3 +255,45 @@ def transient_columns(
         y = np.moveaxis(np.fft.rfft(outputs, n=nfft, axis=1)[:, bins, :], 0, -1)  # (n_f, n_out, n_in)
     tiny = np.finfo(float).tiny
     return y / np.where(np.abs(x) > tiny, x, tiny)[:, None, :]
+
+
+def predict_with_response(freq: np.ndarray, h: np.ndarray, dt: float, q: np.ndarray) -> np.ndarray:
+    """Outputs predicted from a sampled frequency response, without a rational model (model-free).
+
+    ``Y(f) = H(f) Q(f)`` on the FFT grid of the input zero-padded to four
+    times its length (a linear, not circular, convolution for memories
+    shorter than three record lengths), with ``H`` interpolated linearly
+    (real and imaginary parts) between its samples, held at its lowest
+    sample down to 0 Hz and zero above its highest.  Used as the data's own
+    floor of the validation error: an RMA that reproduces H cannot predict
+    the validation run better than H itself does.
+
+    Parameters
+    ----------
+    freq : numpy.ndarray
+        ``(n_f,)`` increasing frequencies of ``h`` (Hz), all > 0.
+    h : numpy.ndarray
+        ``(n_f, n_out, n_in)`` complex frequency response.
+    dt : float
+        Time step of ``q`` (s).
+    q : numpy.ndarray
+        ``(n_t, n_in)`` input record, starting from rest.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n_t, n_out)`` predicted outputs.
+    """
+    n_t = q.shape[0]
+    n_pad = 4 * n_t
+    qf = np.fft.rfft(q, n=n_pad, axis=0)
+    grid = np.fft.rfftfreq(n_pad, dt)
+    inside = grid <= freq[-1]
+    fe = np.concatenate([[0.0], freq])
+    he = np.concatenate([h[:1], h], axis=0)
+    hg = np.zeros((grid.size,) + h.shape[1:], complex)
+    for i in range(h.shape[1]):
+        for j in range(h.shape[2]):
+            hg[inside, i, j] = (np.interp(grid[inside], fe, he[:, i, j].real)
+                                + 1j * np.interp(grid[inside], fe, he[:, i, j].imag))
+    return np.fft.irfft(np.einsum("fij,fj->fi", hg, qf), n=n_pad, axis=0)[:n_t]

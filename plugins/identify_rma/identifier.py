@@ -16,7 +16,7 @@ from rotorstab.roles import Identifier
 from .block_diagonal import assemble_blocks, multiblade_groups
 from .excitation_design import design_runs, zipper_lines
 from .fit_error import relative_rms_error
-from .frequency_response import h1_columns, h1_lines, transient_columns
+from .frequency_response import h1_columns, h1_lines, predict_with_response, transient_columns
 from .integral_coherence import integral_coherence
 from .pole_count import select_pole_count
 from .realisation import realise, simulate
@@ -25,7 +25,7 @@ from .rma_roger import default_lag_poles, roger_fit
 
 __all__ = ["RMAIdentifier", "OPTIONS_SCHEMA"]
 
-_VERSION = "0.1.0"
+_VERSION = "0.2.0"
 
 
 def _num(default: float, description: str, minimum: float | None = 0.0, **kw: Any) -> dict[str, Any]:
@@ -74,7 +74,20 @@ OPTIONS_SCHEMA: dict[str, Any] = {
                                    "error_target, refined while a pole halves the error"},
         "max_poles": {"type": "integer", "minimum": 0, "default": 8,
                       "description": "largest pole count tried by n_poles: auto"},
-        "error_target": _num(0.02, "target of the coherence-weighted overall relative RMS fit error (1)"),
+        "pole_count_criterion": {"enum": ["validation", "fit"], "default": "validation",
+                                 "description": "n_poles: auto chooses per block by validation: the smallest count "
+                                                "whose error on the validation run is within validation_tolerance "
+                                                "of the smallest (falls back to fit without a validation run); fit: "
+                                                "the in-sample error against error_target"},
+        "validation_tolerance": _num(0.05, "pole_count_criterion: validation keeps the smallest count whose "
+                                           "validation error is at most (1 + this) times the smallest one (1)"),
+        "error_target": _num(0.02, "target of the coherence-weighted overall relative RMS fit error (1); "
+                                   "pole_count_criterion: fit"),
+        "damping_floor": _num(0.1, "smallest damping ratio of a fitted complex aerodynamic pole (1), enforced at "
+                                   "every vector-fitting relocation like the flip of unstable poles; 0: stability "
+                                   "only", maximum=0.99),
+        "pole_magnitude_max": _num(3.0, "largest |pole| of vector fitting as a multiple of the fit band's top "
+                                        "angular frequency (1); poles beyond are pulled back onto it; 0: unbounded"),
         "blocks": {"enum": ["full", "multiblade"], "default": "multiblade",
                    "description": "full: one RMA of the whole matrix; multiblade: the collective, differential "
                                   "and cyclic blocks fitted separately (own poles), zero coupling between them"},
@@ -243,19 +256,41 @@ class RMAIdentifier(Identifier):
         om = 2.0 * np.pi * f
         gain = float(np.max(np.abs(h))) if h.size else None
 
-        def fit_block(hb: np.ndarray, wb: np.ndarray):
+        val = [k for k, p in enumerate(purposes) if p == "validation"]
+        time = inputs["time"].values
+
+        def validation_error(rma_b, out_idx: np.ndarray, in_idx: np.ndarray) -> float:
+            """Relative RMS error of a block's realisation on the block's outputs of the validation runs."""
+            num = den = 0.0
+            for k in val:
+                pred = simulate(rma_b, time, inputs["q"].values[k][:, in_idx], inputs["q_dot"].values[k][:, in_idx],
+                                inputs["q_ddot"].values[k][:, in_idx])
+                ref = force[k][:, out_idx]
+                num += float(np.sum((pred - ref) ** 2))
+                den += float(np.sum(ref**2))
+            return float(np.sqrt(num / den)) if den > 0.0 else float("nan")
+
+        def fit_block(hb: np.ndarray, wb: np.ndarray, out_idx: np.ndarray, in_idx: np.ndarray):
             if o["method"] == "roger":
-                def fit(n: int):
+                def model_of(n: int):
                     lags = np.asarray(o["lag_poles"], float) if o["lag_poles"] else \
                         default_lag_poles(n, max(om.min(), om.max() / 100.0), om.max())
                     return roger_fit(s, hb, wb, lags, terms)
                 n_req = len(o["lag_poles"]) if o["lag_poles"] else o["n_poles"]
             else:
-                def fit(n: int):
-                    return vector_fit(s, hb, wb, n, terms, iterations=int(o["iterations"]))
+                def model_of(n: int):
+                    return vector_fit(s, hb, wb, n, terms, iterations=int(o["iterations"]),
+                                      damping_floor=float(o["damping_floor"]),
+                                      magnitude_max=float(o["pole_magnitude_max"]) or None)
                 n_req = o["n_poles"]
-            model, n_b, hist = select_pole_count(fit, s, hb, wb, n_req, o["error_target"], int(o["max_poles"]))
-            return realise(model, o["residue_rank_tolerance"], gain), n_b, hist
+
+            def fit(n: int):
+                # the count is judged on the realisation that is used, not on the pole-residue model
+                return realise(model_of(n), o["residue_rank_tolerance"], gain)
+
+            check = (lambda r: validation_error(r, out_idx, in_idx)) if val else None
+            return select_pole_count(fit, s, hb, wb, n_req, o["error_target"], int(o["max_poles"]),
+                                     o["pole_count_criterion"], check, float(o["validation_tolerance"]))
 
         if o["blocks"] == "multiblade":
             groups_out = dict(multiblade_groups(outputs))
@@ -265,7 +300,7 @@ class RMAIdentifier(Identifier):
                 if out_idx.size == 0:
                     continue
                 sub = np.ix_(np.arange(h.shape[0]), out_idx, in_idx)
-                rma_b, n_b, hist = fit_block(h[sub], weight[sub])
+                rma_b, n_b, hist = fit_block(h[sub], weight[sub], out_idx, in_idx)
                 blocks.append((out_idx, in_idx, rma_b))
                 n_poles += n_b
                 history += hist
@@ -278,7 +313,7 @@ class RMAIdentifier(Identifier):
             rms = np.sqrt(np.mean(np.abs(h) ** 2, axis=0))
             cross = float(rms[~inside].max(initial=0.0) / max(float(rms.max(initial=0.0)), 1e-300))
         else:
-            rma, n_poles, history = fit_block(h, weight)
+            rma, n_poles, history = fit_block(h, weight, np.arange(len(outputs)), np.arange(len(coords)))
             history_block = ["all"] * len(history)
             cross = 0.0
         h_fit = rma(s)
@@ -289,6 +324,9 @@ class RMAIdentifier(Identifier):
         ic_units = "Hz" if o["integral_coherence_normalisation"] == "none" else "1"
         n_lag = rma.A.shape[0]
         lag_poles = np.linalg.eigvals(rma.A) if n_lag else np.zeros(0, complex)
+        zeta = -lag_poles.real / np.maximum(np.abs(lag_poles), 1e-300)
+        at_floor = ((lag_poles.imag != 0.0) & (o["method"] == "vector_fitting") & (float(o["damping_floor"]) > 0.0)
+                    & (np.abs(zeta - float(o["damping_floor"])) < 1e-6)).astype(np.int8)
 
         fu = funits
         data = {
@@ -309,6 +347,8 @@ class RMAIdentifier(Identifier):
             "C": (("output", "lag"), rma.C, _attrs(f"{fu}/s", "RMA output matrix C")),
             "lag_pole_real": (("lag",), lag_poles.real, _attrs("1/s", "real part of the RMA poles")),
             "lag_pole_imag": (("lag",), lag_poles.imag, _attrs("1/s", "imaginary part of the RMA poles")),
+            "lag_pole_at_damping_floor": (("lag",), at_floor, _attrs(
+                "1", "1 where the pole's damping ratio is held at damping_floor (the fit wanted it lighter)")),
             "fit_error": (("output", "coordinate"), per,
                           _attrs("1", "relative RMS fit error of each element over the fit band")),
             "fit_error_overall": ((), overall, _attrs("1", "relative RMS fit error of the whole matrix")),
@@ -318,10 +358,13 @@ class RMAIdentifier(Identifier):
                 "1", "largest RMS |H| of an element outside the fitted blocks / largest RMS |H| (0 for blocks: full)")),
             "pole_count_block": (("pole_count",), np.array(history_block, dtype=str),
                                  _attrs("1", "block fitted (all, collective, differential, cyclic)")),
-            "pole_count_tried": (("pole_count",), np.array([c for c, _ in history], int),
+            "pole_count_tried": (("pole_count",), np.array([c for c, _, _ in history], int),
                                  _attrs("1", "pole count tried")),
-            "pole_count_error": (("pole_count",), np.array([e for _, e in history], float),
+            "pole_count_error": (("pole_count",), np.array([e for _, e, _ in history], float),
                                  _attrs("1", "weighted overall fit error of the pole count")),
+            "pole_count_validation_error": (("pole_count",), np.array([v for _, _, v in history], float),
+                                            _attrs("1", "validation error of the block's outputs with the pole "
+                                                        "count (nan without a validation run)")),
         }
         coords_ds = {
             "frequency": ("frequency", f, _attrs("Hz", "frequency")),
@@ -338,9 +381,7 @@ class RMAIdentifier(Identifier):
             data["linearity_error"] = (("output", "coordinate"), lin,
                                        _attrs("1", "relative RMS difference of H between the two amplitudes"))
             data["linearity_error_overall"] = ((), lin_all, _attrs("1", "overall linearity error"))
-        val = [k for k, p in enumerate(purposes) if p == "validation"]
         if val:
-            time = inputs["time"].values
             preds, errs = [], []
             for k in val:
                 pred = simulate(rma, time, inputs["q"].values[k], inputs["q_dot"].values[k],
@@ -366,6 +407,12 @@ class RMAIdentifier(Identifier):
             data["validation_error_overall"] = ((), float(np.sqrt(np.mean((all_p - ref_all) ** 2)
                                                                    / np.mean(ref_all**2))),
                                                 _attrs("1", "normalised RMS validation error, all outputs"))
+            # the data's own floor: the validation forces predicted by the measured H (no rational model)
+            dt = float(time[1] - time[0])
+            free = np.array([predict_with_response(f, h, dt, inputs["q"].values[k]) for k in val])
+            data["validation_error_nonparametric"] = ((), float(np.sqrt(np.mean((free - ref_all) ** 2)
+                                                                         / np.mean(ref_all**2))), _attrs(
+                "1", "normalised RMS validation error of the measured H itself (model-free floor)"))
             coords_ds["validation_run"] = ("validation_run", vr, _attrs("1", "run index of the validation"))
             coords_ds["validation_time"] = ("validation_time", time, _attrs("s", "validation time"))
         ds = xr.Dataset(data, coords=coords_ds, attrs={

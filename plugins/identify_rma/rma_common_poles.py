@@ -15,7 +15,11 @@ of Deschrijver et al. (2008, IEEE MWCL 18(6)):
    partial-fraction basis, conjugate pairs combined; ``P = [1, s, s^2]``);
    the relaxation row ``Re sum_f sigma(s_f) = N_f`` fixes the scale.  The
    zeros of ``sigma`` are the new poles, eig(A - b c~^T / d).  Unstable poles
-   are flipped into the left half plane (Re p -> -|Re p|).
+   are flipped into the left half plane (Re p -> -|Re p|).  Optionally
+   (:func:`constrain_poles`) poles below a damping-ratio floor are moved onto
+   it at every relocation, the same kind of enforcement as the flip, and
+   poles far above the band are pulled back to a largest magnitude before
+   the residue fit.
 2. *Residues.*  With the final poles, each element's residues and polynomial
    terms follow from a linear least squares fit.
 
@@ -31,7 +35,7 @@ import numpy as np
 
 from .realisation import RationalModel, pair_poles
 
-__all__ = ["partial_fraction_basis", "initial_poles", "vector_fit", "fit_residues"]
+__all__ = ["partial_fraction_basis", "initial_poles", "constrain_poles", "vector_fit", "fit_residues"]
 
 
 def partial_fraction_basis(s: np.ndarray, poles: np.ndarray) -> np.ndarray:
@@ -94,6 +98,44 @@ def initial_poles(n_poles: int, omega_min: float, omega_max: float) -> np.ndarra
     return pair_poles(np.array(out, dtype=complex))
 
 
+def constrain_poles(poles: np.ndarray, damping_floor: float = 0.0,
+                    magnitude_max: float | None = None) -> np.ndarray:
+    """Stability, damping-floor and magnitude enforcement of relocated poles.
+
+    Parameters
+    ----------
+    poles : numpy.ndarray
+        Poles (any units of 1/s, e.g. scaled by the band's top angular frequency).
+    damping_floor : float
+        Smallest damping ratio ``-Re p / |p|`` (1).  A complex pole below it
+        keeps its imaginary part (the frequency of the feature it fits) and
+        gets ``Re p = -zeta_min |Im p| / sqrt(1 - zeta_min^2)``, i.e. lands on
+        the floor.  0 only flips unstable poles (Gustavsen & Semlyen 1999).
+    magnitude_max : float, optional
+        Largest ``|p|`` (same units as ``poles``); a pole beyond it is scaled
+        back onto it along its own direction.  A pole far above the band adds
+        only ``-R/p (1 + s/p + s^2/p^2 + ...)`` there, the same columns as A0,
+        A1, A2: its residue is then ill-determined and huge.
+
+    Returns
+    -------
+    numpy.ndarray
+        The constrained poles, paired (:func:`~rotorstab_rma.realisation.pair_poles`).
+    """
+    p = np.asarray(poles, dtype=complex)
+    p = np.where(p.real > 0.0, -p.real + 1j * p.imag, p)
+    if magnitude_max is not None and magnitude_max > 0.0:
+        mag = np.abs(p)
+        p = np.where(mag > magnitude_max, p * (magnitude_max / np.maximum(mag, 1e-300)), p)
+    if damping_floor > 0.0:
+        z = min(float(damping_floor), 0.999)
+        mag = np.maximum(np.abs(p), 1e-300)
+        low = (p.imag != 0.0) & (-p.real / mag < z)
+        re_floor = -z * np.abs(p.imag) / np.sqrt(1.0 - z * z)
+        p = np.where(low, re_floor + 1j * p.imag, p)
+    return pair_poles(p)
+
+
 def _real_rows(m: np.ndarray) -> np.ndarray:
     return np.concatenate([m.real, m.imag], axis=0)
 
@@ -103,8 +145,9 @@ def _poly_matrix(s: np.ndarray, terms: tuple[int, ...]) -> np.ndarray:
 
 
 def _relocate(s: np.ndarray, h: np.ndarray, sw: np.ndarray, poles: np.ndarray,
-              terms: tuple[int, ...]) -> np.ndarray:
-    """One relaxed pole-relocation step on scaled data; returns new (stable, paired) poles."""
+              terms: tuple[int, ...], damping_floor: float = 0.0,
+              magnitude_max: float | None = None) -> np.ndarray:
+    """One relaxed pole-relocation step on scaled data; returns new (constrained, paired) poles."""
     n_f, n_out, n_in = h.shape
     n = len(poles)
     phi = partial_fraction_basis(s, poles)
@@ -138,8 +181,7 @@ def _relocate(s: np.ndarray, h: np.ndarray, sw: np.ndarray, poles: np.ndarray,
         d_t = np.copysign(1e-8, d_t if d_t != 0.0 else 1.0)
     a, b = _basis_realisation(poles)
     new = np.linalg.eigvals(a - np.outer(b, c_t) / d_t)
-    new = np.where(new.real > 0.0, -new.real + 1j * new.imag, new)
-    return pair_poles(new)
+    return constrain_poles(new, damping_floor, magnitude_max)
 
 
 def fit_residues(
@@ -212,6 +254,8 @@ def vector_fit(
     iterations: int = 30,
     start_poles: np.ndarray | None = None,
     tolerance: float = 1e-10,
+    damping_floor: float = 0.0,
+    magnitude_max: float | None = None,
 ) -> RationalModel:
     """Common-pole RMA of a sampled frequency-response matrix (relaxed vector fitting).
 
@@ -233,6 +277,13 @@ def vector_fit(
         Starting poles (1/s); default :func:`initial_poles` over the band.
     tolerance : float
         Stop when the largest relative pole change is below this.
+    damping_floor : float
+        Smallest damping ratio of a complex pole (1), enforced at every
+        relocation (:func:`constrain_poles`); 0: stability only.
+    magnitude_max : float, optional
+        Largest pole magnitude as a multiple of the band's highest angular
+        frequency (1), enforced on the final poles before the residue fit;
+        None: unbounded.
 
     Returns
     -------
@@ -250,14 +301,16 @@ def vector_fit(
         else:
             poles = pair_poles(np.asarray(start_poles, dtype=complex) / scale)
         for _ in range(iterations):
-            new = _relocate(ss, h, sw, poles, tuple(terms))
+            new = _relocate(ss, h, sw, poles, tuple(terms), damping_floor)
             done = len(new) == len(poles) and np.max(
                 np.abs(np.sort_complex(new) - np.sort_complex(poles)) / np.maximum(np.abs(new), 1e-12)
             ) < tolerance
             poles = new
             if done:
                 break
-        poles = poles * scale
+        # the magnitude bound only after the relocations: the iteration may pass through far poles on its
+        # way (from the lightly damped starting poles) and clipping them there would change where it goes
+        poles = constrain_poles(poles, damping_floor, magnitude_max) * scale
     else:
         poles = np.zeros(0, complex)
     return fit_residues(s, h, weight, poles, tuple(terms))
