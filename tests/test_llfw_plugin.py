@@ -35,9 +35,11 @@ def test_registered_and_declared():
     for name, prop in LiftingLineFreeWake.options_schema["properties"].items():
         assert "default" in prop and prop.get("description"), name
     assert LiftingLineFreeWake.options_schema["additionalProperties"] is False
-    # the paper's wake (sec. 5): lattice 4 revolutions, 4 panels per particle, particles dropped at 8
+    # the paper's wake resolution (sec. 5): 12 panels, 10 degree steps, lattice 4 revolutions; particles
+    # leave by depth below the disk into the far-wake closure (docs/llfw.md), not at 8 revolutions
     d = {k: v["default"] for k, v in LiftingLineFreeWake.options_schema["properties"].items()}
-    assert (d["near_wake_revolutions"], d["panels_per_particle"], d["particle_max_age_revolutions"]) == (4, 4, 8)
+    assert (d["n_panels"], d["azimuth_step"], d["near_wake_revolutions"]) == (12, 10, 4)
+    assert (d["far_wake"], d["far_wake_depth"], d["far_wake_contraction"]) == ("cylinder", 2.0, 0.78)
 
 
 def test_conformance_kit():

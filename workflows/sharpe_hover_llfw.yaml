@@ -18,16 +18,20 @@ sweep:
 models:
   aerodynamics:
     plugin: llfw
-    # The paper's wake (sec. 5) is a 4-revolution vortex lattice, 4 panels merged per particle and particles
-    # dropped at 8 revolutions.  This study keeps the method and merging rule with a shorter wake and coarser
-    # steps: about 40 s a case on 2 cores (12 panels and 10 deg steps about 450 s; docs/benchmarks.md).
-    # With free perturbed wakes the paper's wake length identified worse here: the integral coherence of the
-    # lag coordinates halved (docs/llfw.md).
-    n_panels: 8                      # spanwise lifting-line panels
-    azimuth_step: 15                 # degree, steady free-wake march
-    near_wake_revolutions: 2         # vortex lattice kept for 2 revolutions (paper: 4)
-    panels_per_particle: 4           # 4 lattice panels merged into one vortex particle (paper: 4)
-    particle_max_age_revolutions: 4  # particles dropped after 4 revolutions (paper: 8)
+    # The paper's wake resolution (sec. 5): 12 panels, 10 deg steps, vortex lattice for 4 revolutions, then
+    # particles; with the hover far-wake closure (prescribed far wake to 2 R below the disk, a semi-infinite
+    # vortex cylinder beyond) instead of dropping particles at 8 revolutions: thrust, power and inflow
+    # converged in the kept wake (docs/llfw.md).  All but the last are the plugin's defaults.
+    n_panels: 12                     # spanwise lifting-line panels
+    azimuth_step: 10                 # degree, steady free-wake march
+    near_wake_revolutions: 4         # vortex lattice kept for 4 revolutions (paper: 4)
+    free_wake_revolutions: 4         # particles convect freely from 4 revolutions, blended into the far wake by 5
+    far_wake_depth: 2                # rotor radii below the disk: particles removed, vortex cylinder below
+    panels_per_particle: 3           # 3 lattice panels merged into one vortex particle
+    root_core_radius: 1.0            # chords: a diffuse root vortex (smooth root angle of attack in collective)
+    # lattice rows older than half a revolution convected with their velocity of the previous step every other
+    # step: two thirds of the cost (docs/llfw.md and docs/sharpe.md give the effect on thrust and lag decay)
+    wake_update_interval: 2
     # identification runs: the perturbed wake moves with the unperturbed twin's free-wake geometry, so the
     # two wakes cannot part chaotically (the plugin's default; docs/llfw.md)
     perturbation_wake: reference
@@ -42,7 +46,7 @@ models:
   stability:
     plugin: eigen
 identification:
-  azimuth_step: 15           # degree of rotor azimuth per time step (Nyquist 200 Hz at 1000 rpm)
+  azimuth_step: 10           # degree of rotor azimuth per time step (Nyquist 300 Hz at 1000 rpm)
   modes: [flap1, lag1, torsion1, flap2]
 output:
   directory: ../results/sharpe_hover_llfw

@@ -37,9 +37,9 @@ from .wake import (
     CoreModel,
     WakeState,
     convert_oldest_rows,
+    drop_particles,
     particle_stretching_rate,
-    remove_far_particles,
-    remove_old_particles,
+    particles_to_keep,
     wake_velocity,
 )
 
@@ -140,18 +140,20 @@ class FreeWakeSimulation:
         self._node_velocity: np.ndarray | None = None
         self._stale_steps = 0
         #: if a list: the wake geometry of every step is appended, for runs that follow this one's:
-        #: the convected lattice nodes before the oldest rows turn into particles, and the particle
-        #: positions after
-        self.record_geometry: list[tuple[np.ndarray, np.ndarray]] | None = None
+        #: the convected lattice nodes before the oldest rows turn into particles, the mask of the
+        #: particles kept after the conversion (removal by age and depth), and their positions
+        self.record_geometry: list[tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
         #: if set: the convected geometry of this step, taken from a reference run instead of
         #: convecting this wake (see ``TwinSimulation``, ``perturbation_wake: reference``)
-        self.follow_geometry: tuple[np.ndarray, np.ndarray] | None = None
+        self.follow_geometry: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         #: the far-wake closure follows the bound circulation and the kept wake at every step; False
         #: holds it at the start wake's (for perturbation runs: the far wake, many revolutions of
         #: convection below the disk, does not respond within the identification band)
         self.update_far_wake = True
         #: particles have reached the far-wake depth: the kept wake is complete
         self.wake_reached_depth = False
+        #: particles have reached their age limit
+        self.particles_aged_out = False
 
     # -- the AeroSimulation protocol -------------------------------------------
     def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
@@ -180,20 +182,24 @@ class FreeWakeSimulation:
         new = self._convected(sec_new, dt) if followed is None else self._followed(sec_new, dt, followed[0])
         nodes_before = new.nodes.copy() if self.record_geometry is not None else None
         convert_oldest_rows(new, s.near_wake_age, s.panels_per_particle, self.core, s.particle_core_factor)
-        remove_old_particles(new, s.particle_max_age)
-        if s.far_wake_depth is not None:
-            self.wake_reached_depth |= remove_far_particles(new, s.far_wake_depth) > 0
-            if self.update_far_wake:
-                new.far_wake = self._far_wake(new)
+        if followed is None:
+            keep, aged, deep = particles_to_keep(new, s.particle_max_age, s.far_wake_depth)
+            self.particles_aged_out |= aged
+            self.wake_reached_depth |= deep
+        else:  # the reference's removals: which particle leaves by depth depends on the geometry
+            keep = followed[1]
+            if keep.shape != new.particle_age.shape:
+                raise ValueError("the followed geometry does not match this wake (another run's steps?)")
+        drop_particles(new, keep)
+        if s.far_wake_depth is not None and self.update_far_wake:
+            new.far_wake = self._far_wake(new)
         if followed is not None:
             # every particle where the reference has it, also those just made (at the impulse centre
             # of this run's strengths, which for a group of small net circulation can lie far from the
             # reference's): the two wakes share one geometry
-            if followed[1].shape != new.particle_position.shape:
-                raise ValueError("the followed geometry does not match this wake (another run's steps?)")
-            new.particle_position = followed[1].copy()
+            new.particle_position = followed[2].copy()
         if self.record_geometry is not None:
-            self.record_geometry.append((nodes_before, new.particle_position.copy()))
+            self.record_geometry.append((nodes_before, keep, new.particle_position.copy()))
         if self._node_velocity is not None:
             self._node_velocity = self._node_velocity[:, :new.nodes.shape[1]]
         self.wake = new
@@ -425,7 +431,8 @@ class FreeWakeSimulation:
         end = np.stack([p0[:, 1:], p1[:, 1:], p1[:, :-1], p1[:, 1:]], axis=2)
         sign = np.array([1.0, -1.0, -1.0, 1.0])
         ages = np.array([0.0, age1, 0.5 * age1, 0.5 * age1])
-        rc = np.broadcast_to(self.core.radius(ages), (nb, n, 4))
+        rc = np.array(np.broadcast_to(self.core.radius(ages), (nb, n, 4)))
+        rc[:, 0, 2] = np.maximum(rc[:, 0, 2], self.core.root_radius)  # the root panel's trailed root filament
         infl = bs.filament_influence(cps, start.reshape(-1, 3), end.reshape(-1, 3), rc.reshape(-1))
         infl = (infl.reshape(cps.shape[0], nb * n, 4, 3) * sign[None, None, :, None]).sum(axis=2)
         return infl.reshape(nb, n, nb * n, 3)

@@ -2,8 +2,11 @@
 
 Near wake as a vortex-ring lattice kept for ``near_wake_revolutions``, then
 merged (``panels_per_particle`` panels at a time) into regularised vortex
-particles that are dropped after ``particle_max_age_revolutions`` (paper
-sec. 5: 4 revolutions, 4 panels, 8 revolutions).  See ``docs/llfw.md``.
+particles (paper sec. 5: 4 revolutions, 12 panels, 10 degree steps); in hover
+the particles descend freely to ``free_wake_revolutions``, then with the far
+wake, and leave at ``far_wake_depth`` below the disk, where a semi-infinite
+vortex cylinder continues the wake (:mod:`rotorstab_llfw.far_wake`).  See
+``docs/llfw.md``.
 """
 
 from __future__ import annotations
@@ -37,10 +40,13 @@ _OPTIONS: dict[str, Any] = {
                      "description": "azimuth step of the steady (hover) time marching (degree)"},
     "near_wake_revolutions": {"type": "number", "minimum": 0, "default": 4.0,
                               "description": "age at which lattice panels become particles (revolutions)"},
-    "panels_per_particle": {"type": "integer", "minimum": 1, "default": 4,
-                            "description": "adjacent spanwise lattice panels merged into one particle"},
-    "particle_max_age_revolutions": {"type": "number", "minimum": 0, "default": 8.0,
-                                     "description": "particles older than this are removed (revolutions)"},
+    "panels_per_particle": {"type": "integer", "minimum": 1, "default": 3,
+                            "description": "adjacent spanwise lattice panels merged into one particle (3 of "
+                                           "12: particles a fifth of the radius wide; docs/llfw.md)"},
+    "particle_max_age_revolutions": {"type": "number", "minimum": 0, "default": 20.0,
+                                     "description": "particles older than this are removed (revolutions); with "
+                                                    "the far-wake closure a backstop for wakes that descend "
+                                                    "too slowly to reach far_wake_depth (near zero thrust)"},
     "far_wake": {"type": "string", "enum": ["cylinder", "none"], "default": "cylinder",
                  "description": "hover far-wake closure: particles deeper than far_wake_depth are removed and a "
                                 "semi-infinite vortex cylinder of momentum-theory strength continues the wake "
@@ -48,7 +54,7 @@ _OPTIONS: dict[str, Any] = {
     "far_wake_depth": {"type": "number", "exclusiveMinimum": 0, "default": 2.0,
                        "description": "depth below the disk where the free wake ends and the far-wake cylinder "
                                       "starts (rotor radii)"},
-    "free_wake_revolutions": {"type": "number", "minimum": 0, "default": 3.0,
+    "free_wake_revolutions": {"type": "number", "minimum": 0, "default": 4.0,
                               "description": "with far_wake: cylinder, particles older than this leave free "
                                              "convection and descend with the far-wake slipstream, blended over "
                                              "one revolution (revolutions)"},
@@ -60,6 +66,9 @@ _OPTIONS: dict[str, Any] = {
                             "description": "integrate the vortex stretching of the particles"},
     "core_radius": {"type": "number", "exclusiveMinimum": 0, "default": 0.2,
                     "description": "initial Vatistas core radius of the wake filaments (fraction of chord)"},
+    "root_core_radius": {"type": "number", "minimum": 0, "default": 1.0,
+                         "description": "smallest core radius of the vortex trailed from the blade root "
+                                        "(fraction of chord): a diffuse root vortex (docs/llfw.md)"},
     "turbulence_coefficient": {"type": "number", "minimum": 0, "default": 1e-4,
                                "description": "Squire's a1 in the core growth delta = 1 + a1 Gamma/nu (1)"},
     "wake_integration": {"type": "string", "enum": ["heun", "euler"], "default": "heun",
@@ -72,7 +81,7 @@ _OPTIONS: dict[str, Any] = {
                         "description": "apparent-mass (non-circulatory) loads in time marching"},
     "steady_min_revolutions": {"type": "number", "minimum": 0, "default": 6.0,
                                "description": "minimum revolutions of the steady (hover) marching from rest"},
-    "steady_max_revolutions": {"type": "number", "exclusiveMinimum": 0, "default": 14.0,
+    "steady_max_revolutions": {"type": "number", "exclusiveMinimum": 0, "default": 40.0,
                                "description": "maximum revolutions of the steady marching"},
     "steady_warm_revolutions": {"type": "number", "minimum": 0, "default": 2.0,
                                 "description": "with steady_warm_mode: march, minimum revolutions of the march "
@@ -162,7 +171,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     """Lifting line on the quarter chord with a free vortex-lattice / vortex-particle wake."""
 
     name: ClassVar[str] = "llfw"
-    version: ClassVar[str] = "0.3.0"
+    version: ClassVar[str] = "0.4.0"
     options_schema: ClassVar[dict[str, Any]] = {
         "type": "object",
         "additionalProperties": False,
@@ -224,7 +233,8 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     def _core(self, rotor: Rotor, geom: BladeGeometry, condition: OperatingCondition) -> CoreModel:
         c_ref = float(np.mean(geom.chord))
         return CoreModel(float(self.options["core_radius"]) * c_ref, condition.kinematic_viscosity,
-                         float(self.options["turbulence_coefficient"]))
+                         float(self.options["turbulence_coefficient"]),
+                         root_radius=float(self.options["root_core_radius"]) * c_ref)
 
     def _summation(self):
         if self.options["fast_summation"] == "tree":
@@ -481,8 +491,8 @@ class LiftingLineFreeWake(AerodynamicFidelity):
 
 
 def _wake_complete(sim: FreeWakeSimulation) -> bool:
-    """The kept wake reaches down to the far-wake depth (always true without a far-wake closure)."""
-    return sim.settings.far_wake_depth is None or sim.wake_reached_depth
+    """The kept wake is complete: particles reached the far-wake depth or their age limit (or no closure)."""
+    return sim.settings.far_wake_depth is None or sim.wake_reached_depth or sim.particles_aged_out
 
 
 def _all_blades(motion: SectionMotion, n_blade: int) -> SectionMotion:

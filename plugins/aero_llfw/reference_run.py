@@ -60,8 +60,9 @@ class ReferenceRun:
         self.__dict__.update(state)
         self._lock = threading.Lock()
 
-    def geometry(self, index: int) -> tuple[np.ndarray, np.ndarray]:
-        """Wake geometry of step ``index``: lattice nodes before, particle positions after the conversion."""
+    def geometry(self, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Wake geometry of step ``index``: lattice nodes before the conversion, particles kept after it, their
+        positions."""
         return self.sim.record_geometry[index]
 
     def loads_at(self, index: int, time: float) -> SectionLoads | None:

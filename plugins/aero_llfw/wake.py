@@ -28,6 +28,10 @@ placed where their linear impulse ``1/2 x_p x alpha`` equals the filaments'
 along ``alpha`` cannot be carried by one particle; the offset from the
 group centroid is smoothly limited to the group size).  Trailed filaments on
 the boundary between two groups are split half and half.
+
+Particles leave by age (:func:`particles_to_keep`) and, with the hover
+far-wake closure, by depth below the disk, where the semi-infinite vortex
+cylinder of :mod:`rotorstab_llfw.far_wake` (``WakeState.far_wake``) takes over.
 """
 
 from __future__ import annotations
@@ -40,7 +44,7 @@ from . import biot_savart as bs
 from .far_wake import VortexCylinder
 
 __all__ = ["WakeState", "CoreModel", "lattice_filaments", "source_filaments", "convert_oldest_rows",
-           "remove_far_particles", "wake_velocity"]
+           "particles_to_keep", "drop_particles", "wake_velocity"]
 
 
 @dataclass
@@ -64,12 +68,20 @@ class CoreModel:
         Squire's a1 (1).
     reference_circulation : float
         Gamma_v (m^2/s).
+    root_radius : float
+        Smallest core radius of the filaments trailed from the blade root (m):
+        the root vortex leaves a lifting line that ends at the cutout, where
+        the real blade meets its root fitting and hub, and rolls up into a
+        diffuse hub vortex (Leishman 2006, sec. 10.4); left thin, it stays
+        near the disk right below the root control point and makes the root
+        panel's angle of attack jump from one collective to the next.
     """
 
     initial_radius: float
     kinematic_viscosity: float
     turbulence_coefficient: float
     reference_circulation: float = 0.0
+    root_radius: float = 0.0
 
     def radius(self, age: np.ndarray, circulation: np.ndarray | None = None) -> np.ndarray:
         """Core radius (m) of filaments of the given age (s); ``circulation`` is ignored (see above)."""
@@ -204,6 +216,10 @@ def lattice_filaments(state: WakeState, core: CoreModel | None,
         age_trail = np.broadcast_to(0.5 * (state.row_age[:-1] + state.row_age[1:])[None, :, None], trail_g.shape)
         age = np.concatenate([age_span[:, 0].ravel(), age_span[:, 1:].ravel(), age_trail.ravel()])
         rc = core.radius(age, gam)
+        root = np.zeros(trail_g.shape, bool)
+        root[:, :, 0] = True
+        root = np.concatenate([np.zeros(span_g[:, 0].size + span_g[:, 1:].size, bool), root.ravel()])
+        rc = np.where(root, np.maximum(rc, core.root_radius), rc)
     return start, end, gam, rc
 
 
@@ -280,28 +296,23 @@ def _convert_last_ring_row(state: WakeState, k: int, core: CoreModel, core_facto
     state.row_age = state.row_age[:-1].copy()
 
 
-def remove_old_particles(state: WakeState, max_age: float) -> int:
-    """Drop particles older than ``max_age`` (s), in place; returns how many."""
-    keep = state.particle_age <= max_age
-    dropped = int((~keep).sum())
-    if dropped:
+def particles_to_keep(state: WakeState, max_age: float, depth: float | None = None) -> tuple[np.ndarray, bool, bool]:
+    """Which particles stay: not older than ``max_age`` (s), not deeper than ``depth`` (m) below the disk.
+
+    Returns the mask and whether any particle leaves by age and by depth.
+    """
+    young = state.particle_age <= max_age
+    high = np.ones_like(young) if depth is None else state.particle_position[:, 2] >= -depth
+    return young & high, bool((~young).any()), bool((~high).any())
+
+
+def drop_particles(state: WakeState, keep: np.ndarray) -> None:
+    """Keep only the particles where ``keep`` is true, in place."""
+    if not keep.all():
         state.particle_position = state.particle_position[keep]
         state.particle_alpha = state.particle_alpha[keep]
         state.particle_sigma = state.particle_sigma[keep]
         state.particle_age = state.particle_age[keep]
-    return dropped
-
-
-def remove_far_particles(state: WakeState, depth: float) -> int:
-    """Drop particles more than ``depth`` (m) below the disk plane, in place; returns how many."""
-    keep = state.particle_position[:, 2] >= -depth
-    dropped = int((~keep).sum())
-    if dropped:
-        state.particle_position = state.particle_position[keep]
-        state.particle_alpha = state.particle_alpha[keep]
-        state.particle_sigma = state.particle_sigma[keep]
-        state.particle_age = state.particle_age[keep]
-    return dropped
 
 
 def source_filaments(state: WakeState, core: CoreModel,

@@ -1,0 +1,157 @@
+"""Convergence study of the llfw hover wake on the Sharpe rotor (docs/llfw.md, "Convergence").
+
+Runs the steady hover state of the ``llfw`` fidelity with its default options
+and with one setting changed at a time (kept wake doubled, far-wake depth
+doubled, lattice doubled, panel count, time step, no far-wake closure) at 3, 6
+and 12 degree collective, and BEM with the same polar, and writes
+
+* ``docs/data/llfw_convergence.csv``: thrust, power, induced-power factor,
+  inflow at r/R = 0.2 ... 0.9, marched revolutions and wall time per run;
+* ``docs/figures/llfw_convergence.png``: change from the default per setting,
+  and the spanwise inflow of llfw (default, kept wake doubled) against BEM.
+
+Usage::
+
+    python workflows/llfw_hover_convergence.py            # the whole study (about 30 min on 2 cores)
+    python workflows/llfw_hover_convergence.py --only default "kept wake x2"
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yaml  # noqa: E402
+from rotorstab import OperatingCondition, Rotor, SectionMotion  # noqa: E402
+from rotorstab.registry import get_registry  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+ROTOR = ROOT / "workflows" / "rotors" / "sharpe.yaml"
+CSV = ROOT / "docs" / "data" / "llfw_convergence.csv"
+FIGURE = ROOT / "docs" / "figures" / "llfw_convergence.png"
+COLLECTIVES = (3.0, 6.0, 12.0)
+RPM = 1000.0
+#: radii (r/R) where the inflow of runs with different panels is compared (linear interpolation)
+STATIONS = np.array([0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])
+
+
+def variants(defaults: dict) -> dict[str, dict]:
+    """Option overrides of each run, by label (the defaults are the plugin's)."""
+    d = defaults
+    return {
+        "default": {},
+        "kept wake x2": {"near_wake_revolutions": 2 * d["near_wake_revolutions"],
+                         "free_wake_revolutions": 2 * d["free_wake_revolutions"],
+                         "far_wake_depth": 2 * d["far_wake_depth"]},
+        "far-wake depth x2": {"far_wake_depth": 2 * d["far_wake_depth"]},
+        "lattice x2": {"near_wake_revolutions": 2 * d["near_wake_revolutions"],
+                       "free_wake_revolutions": d["free_wake_revolutions"] + d["near_wake_revolutions"]},
+        "panels x2/3": {"n_panels": int(round(d["n_panels"] * 2 / 3))},
+        "panels x4/3": {"n_panels": int(round(d["n_panels"] * 4 / 3))},
+        "step x1.5": {"azimuth_step": 1.5 * d["azimuth_step"]},
+        "step x0.5": {"azimuth_step": 0.5 * d["azimuth_step"]},
+        "no far wake": {"far_wake": "none", "particle_max_age_revolutions": 8.0},
+    }
+
+
+def run(rotor: Rotor, collective: float, options: dict) -> dict:
+    """One steady llfw hover state; its figures."""
+    plugin = get_registry().create("aerodynamics", "llfw", options)
+    cond = OperatingCondition(rotor_speed=RPM * np.pi / 30.0, collective_pitch=np.radians(collective))
+    t0 = time.perf_counter()
+    ds = plugin.steady(rotor, cond, SectionMotion.zeros(rotor.blades, len(plugin.stations(rotor))))
+    wall = time.perf_counter() - t0
+    return {**_figures(ds, rotor), "revolutions": float(ds.attrs["revolutions"]),
+            "converged": int(ds.attrs["converged"]), "wall_time": wall}
+
+
+def _figures(ds, rotor: Rotor) -> dict:
+    """Thrust, power, induced-power factor and inflow at STATIONS of a steady dataset."""
+    thrust = float(ds.thrust)
+    area = np.pi * rotor.radius**2
+    rho = 1.225
+    v_h = np.sqrt(max(thrust, 0.0) / (2.0 * rho * area))
+    r = ds.station.values
+    edges = np.concatenate([[rotor.root_cutout], 0.5 * (r[1:] + r[:-1]), [rotor.radius]])
+    dthrust = rotor.blades * ds.force.sel(component="z").values * np.diff(edges)
+    vi = ds.induced_velocity.values
+    kappa = float(np.sum(dthrust * vi) / (thrust * v_h)) if thrust > 0 else float("nan")
+    out = {"thrust": thrust, "power": float(ds.power), "kappa": kappa}
+    out.update({f"inflow_{x:.1f}": float(np.interp(x * rotor.radius, r, vi)) for x in STATIONS})
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", nargs="*", help="labels of the variants to run (default all)")
+    args = parser.parse_args(argv)
+    rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
+    llfw = get_registry().create("aerodynamics", "llfw", {})
+    runs = variants(dict(llfw.options))
+    labels = args.only or list(runs)
+    rows = []
+    for collective in COLLECTIVES:
+        bem = get_registry().create("aerodynamics", "bem", {"stations": 40})
+        cond = OperatingCondition(rotor_speed=RPM * np.pi / 30.0, collective_pitch=np.radians(collective))
+        ds = bem.steady(rotor, cond, SectionMotion.zeros(1, 40))
+        rows.append({"label": "bem", "collective": collective, **_figures(ds, rotor), "revolutions": 0.0,
+                     "converged": 1, "wall_time": 0.0})
+        for label in labels:
+            row = {"label": label, "collective": collective, **run(rotor, collective, runs[label])}
+            print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()),
+                  flush=True)
+            rows.append(row)
+    CSV.parent.mkdir(parents=True, exist_ok=True)
+    with CSV.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    plot(rows)
+    print(f"wrote {CSV} and {FIGURE}")
+
+
+def plot(rows: list[dict]) -> None:
+    """Change from the default per variant (thrust, power, inflow) and inflow against BEM."""
+    fig, axes = plt.subplots(1, 1 + len(COLLECTIVES), figsize=(4.2 * (1 + len(COLLECTIVES)), 3.8))
+    keys = [f"inflow_{x:.1f}" for x in STATIONS]
+    labels = [r["label"] for r in rows if r["collective"] == COLLECTIVES[0] and r["label"] not in ("bem", "default")]
+    ax = axes[0]
+    width = 0.8 / len(COLLECTIVES)
+    for k, collective in enumerate(COLLECTIVES):
+        by = {r["label"]: r for r in rows if r["collective"] == collective}
+        if "default" not in by:
+            continue
+        base = by["default"]
+        change = [100.0 * (by[lb]["thrust"] / base["thrust"] - 1.0) for lb in labels if lb in by]
+        ax.barh(np.arange(len(change)) + k * width, change, height=width, label=f"{collective:g} deg")
+    ax.axvline(-1.0, color="0.5", lw=0.8, ls="--")
+    ax.axvline(1.0, color="0.5", lw=0.8, ls="--")
+    ax.set_yticks(np.arange(len(labels)) + width)
+    ax.set_yticklabels(labels)
+    ax.set_xlabel("thrust change from the default (%)")
+    ax.legend(fontsize=8)
+    for ax, collective in zip(axes[1:], COLLECTIVES, strict=True):
+        by = {r["label"]: r for r in rows if r["collective"] == collective}
+        for label, style in (("bem", "k-"), ("default", "C0o-"), ("kept wake x2", "C1s--"), ("no far wake", "C3:")):
+            if label in by:
+                ax.plot(STATIONS, [by[label][k] for k in keys], style, label="BEM" if label == "bem" else
+                        f"llfw {label}", ms=4)
+        ax.set_title(f"collective {collective:g} deg")
+        ax.set_xlabel("r/R")
+        ax.set_ylabel("induced velocity (m/s)")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    FIGURE.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(FIGURE, dpi=120)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()
