@@ -77,6 +77,32 @@ def _group(name: str) -> str:
         else "other"
 
 
+def block_ratios(case: xr.Dataset) -> tuple[float, float] | None:
+    """Off-block over on-block integral coherence (means) and RMS |H| (largest) of one identified case.
+
+    Blocks are the collective and differential coordinates (by name); None when the case has no
+    integral coherence or no collective/differential pair.  The |H| ratio is nan without ``H``.
+    """
+    if "integral_coherence" not in case:
+        return None
+    ic = case["integral_coherence"]
+    out_dim, in_dim = ic.dims
+    outs = [_group(str(s)) for s in ic[out_dim].values]
+    ins = [_group(str(s)) for s in ic[in_dim].values]
+    same = np.array([[o == i for i in ins] for o in outs])
+    valid = np.array([[o != "other" and i != "other" for i in ins] for o in outs])
+    if not (valid & ~same).any():
+        return None
+    m = np.asarray(ic.values, dtype=float)
+    ic_ratio = float(np.nanmean(m[valid & ~same]) / np.nanmean(m[valid & same]))
+    h_ratio = float("nan")
+    if "H" in case:
+        h = case["H"].transpose(..., out_dim, in_dim)
+        rms = np.sqrt(np.nanmean(np.abs(np.asarray(h.values)) ** 2, axis=0))
+        h_ratio = float(np.nanmax(rms[valid & ~same]) / np.nanmax(rms[valid & same]))
+    return ic_ratio, h_ratio
+
+
 def block_diagonal_finding(identification: xr.Dataset | None,
                            collective: float = fg.REFERENCE_COLLECTIVE) -> Finding:
     """(i) The aerodynamic transfer matrix is block-diagonal between collective and differential.
@@ -90,27 +116,22 @@ def block_diagonal_finding(identification: xr.Dataset | None,
     if identification is None or "integral_coherence" not in identification:
         return Finding(statement, None, "No integral coherence in the identification results.")
     case = fg.select_case(identification, collective)
+    ratios = block_ratios(case)
+    if ratios is None:
+        return Finding(statement, None, "The study has no collective/differential pair of coordinates.")
     ic = case["integral_coherence"]
     out_dim, in_dim = ic.dims
     outs = [_group(str(s)) for s in ic[out_dim].values]
     ins = [_group(str(s)) for s in ic[in_dim].values]
     same = np.array([[o == i for i in ins] for o in outs])
     valid = np.array([[o != "other" and i != "other" for i in ins] for o in outs])
-    if not (valid & ~same).any():
-        return Finding(statement, None, "The study has no collective/differential pair of coordinates.")
     m = np.asarray(ic.values, dtype=float)
-    ic_ratio = float(np.nanmean(m[valid & ~same]) / np.nanmean(m[valid & same]))
     parts = [f"Integral coherence at {fg._case_text(case)}: mean off-block {np.nanmean(m[valid & ~same]):.3g} "
              f"{fg._unit(ic)}, mean on-block {np.nanmean(m[valid & same]):.3g} {fg._unit(ic)}, ratio "
-             f"{ic_ratio:.3g}"]
-    ratios = [ic_ratio]
-    if "H" in case:
-        h = case["H"].transpose(..., out_dim, in_dim)
-        rms = np.sqrt(np.nanmean(np.abs(np.asarray(h.values)) ** 2, axis=0))
-        h_ratio = float(np.nanmax(rms[valid & ~same]) / np.nanmax(rms[valid & same]))
-        ratios.append(h_ratio)
-        parts.append(f"largest RMS |H| off-block / on-block {h_ratio:.3g}")
-    holds = bool(max(ratios) < BLOCK_RATIO_LIMIT)
+             f"{ratios[0]:.3g}"]
+    if np.isfinite(ratios[1]):
+        parts.append(f"largest RMS |H| off-block / on-block {ratios[1]:.3g}")
+    holds = bool(np.nanmax(ratios) < BLOCK_RATIO_LIMIT)
     return Finding(statement, holds, "; ".join(parts) + f" (criterion: ratios below {BLOCK_RATIO_LIMIT}).")
 
 
@@ -455,9 +476,54 @@ def _calibration_note(workflow: Any) -> str:
            "not a prediction." if text else ""
 
 
+def identification_table(identifications: dict[str, xr.Dataset | None]) -> list[str]:
+    """Per case and fidelity: validation error, its model-free floor, off-block coherence ratio, pole count.
+
+    The floor (``validation_error_nonparametric``) is the validation error of the measured frequency
+    response itself: what any linear model of the records can reach.
+    """
+    first = next((ds for ds in identifications.values() if ds is not None), None)
+    if first is None:
+        return []
+    dim = fg.sweep_dim(first)
+    if dim is None:
+        return []
+    cols = [("validation_error_overall", "validation error (1)", ".3f"),
+            ("validation_error_nonparametric", "model-free floor (1)", ".3f"),
+            ("block_ratio", "off-block coherence ratio (1)", ".3f"),
+            ("n_lag", "aerodynamic states", "")]
+    head = f"| {fg._sweep_label(first, dim)} | " + " | ".join(
+        f"{name} {label}" for name in identifications for _, label, _ in cols) + " |"
+    lines = [head, "|" + "---|" * (1 + len(cols) * len(identifications))]
+    values = sorted({float(v) for ds in identifications.values() if ds is not None and dim in ds.coords
+                     for v in ds[dim].values})
+    for v in values:
+        cells = [f"{v:g}"]
+        for ds in identifications.values():
+            if ds is None or dim not in ds.coords or not np.isclose(ds[dim].values, v).any():
+                cells += ["-"] * len(cols)
+                continue
+            case = ds.sel({dim: v}, method="nearest")
+            ratios = block_ratios(case)
+            for key, _, fmt in cols:
+                if key == "block_ratio":
+                    x = ratios[0] if ratios else None
+                elif key == "n_lag":
+                    # cases are padded to the largest count in the assembled file
+                    n = int(np.isfinite(case["lag_pole_real"].values).sum()) if "lag_pole_real" in case else None
+                    cells.append("-" if n is None else str(n))
+                    continue
+                else:
+                    x = float(case[key]) if key in case else None
+                cells.append(_num(x, fmt))
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines
+
+
 def render(bem: dict[str, xr.Dataset | None], llfw: dict[str, xr.Dataset | None] | None, *,
            tables: tuple | None, workflow: Any = None, times: dict[str, dict], figures: dict[str, Path], out: Path,
-           sources: dict[str, Path], previous: tuple[list[str], dict[str, np.ndarray]] | None = None) -> str:
+           sources: dict[str, Path], previous: tuple[list[str], dict[str, np.ndarray]] | None = None,
+           notes: str | None = None) -> str:
     """The Markdown text of the report (see the module docstring)."""
     res = bem.get("results")
     prov = _provenance(res)
@@ -472,6 +538,7 @@ def render(bem: dict[str, xr.Dataset | None], llfw: dict[str, xr.Dataset | None]
              "`python -m rotorstab.report " + " ".join(
                  [str(sources["bem"])] + ([f"--llfw {sources['llfw']}"] if sources.get("llfw") else [])
                  + ([f"--previous {sources['previous']}"] if sources.get("previous") else [])
+                 + ([f"--notes {sources['notes']}"] if sources.get("notes") else [])
              ) + "` (this file is generated from the result files; do not edit it by hand).", "",
              f"Workflow `{(prov.get('workflow') or {}).get('name', '?')}` (sha256 "
              f"`{str((prov.get('workflow') or {}).get('sha256', '?'))[:12]}`), rotorstab "
@@ -516,10 +583,23 @@ def render(bem: dict[str, xr.Dataset | None], llfw: dict[str, xr.Dataset | None]
         names = (f"{names[0]} (1)", f"{names[1]} (2)")
     lines += _lag_table({names[0]: res, names[1]: llfw_res}, identifications={
         names[0]: bem.get("identification"), names[1]: (llfw or {}).get("identification")}) + [""]
+    ident_table = identification_table({names[0]: bem.get("identification"),
+                                        names[1]: (llfw or {}).get("identification")})
+    if ident_table:
+        lines += ["### Identification quality per case", "",
+                  "Validation error of the identified model on the validation run; the model-free floor is "
+                  "the error of the measured frequency response itself (what any linear model of these "
+                  "records can reach); off-block coherence ratio: mean integral coherence between "
+                  f"collective and differential coordinates over the mean within them (paper Fig. 5; below "
+                  f"{BLOCK_RATIO_LIMIT} the matrix is block-diagonal); aerodynamic states: the poles of the "
+                  "rational approximation.", ""] + ident_table + [""]
     if previous is not None:
         table = _previous_table({names[0]: res, names[1]: llfw_res}, previous)
         if table:
             lines += ["### Against the previous release", ""] + table + [""]
+
+    if notes:
+        lines += [notes.strip(), ""]
 
     lines += ["## The paper's findings", ""]
     sets = [(names[0], bem)] + ([(names[1], llfw)] if llfw and llfw.get("results") is not None else [])
@@ -558,7 +638,7 @@ def render(bem: dict[str, xr.Dataset | None], llfw: dict[str, xr.Dataset | None]
 
 
 def report(bem_dir: Path, llfw_dir: Path | None, out: Path, *, draw: bool = True,
-           previous: Path | None = None) -> Path:
+           previous: Path | None = None, notes: Path | None = None) -> Path:
     """Write the Markdown report of a Sharpe study.
 
     Parameters
@@ -573,6 +653,8 @@ def report(bem_dir: Path, llfw_dir: Path | None, out: Path, *, draw: bool = True
         Draw the figures.
     previous : Path, optional
         CSV of an earlier release's lag decay rates (:func:`read_previous`), shown beside the new ones.
+    notes : Path, optional
+        Markdown of the study's own discussion (e.g. why two fidelities differ), after the lag tables.
 
     Returns
     -------
@@ -603,9 +685,10 @@ def report(bem_dir: Path, llfw_dir: Path | None, out: Path, *, draw: bool = True
         drawn = fg.draw_figures(jobs, out.parent / "figures", dpi=DOCS_DPI)
     else:  # link the figures already there
         drawn = {p.stem: p for p in sorted((out.parent / "figures").glob("fig*.png"))}
-    sources = {"bem": bem_dir, "llfw": llfw_dir, "previous": previous}
+    sources = {"bem": bem_dir, "llfw": llfw_dir, "previous": previous, "notes": notes}
     text = render(bem, llfw, tables=tables, workflow=workflow, times=times, figures=drawn, out=out,
-                  sources=sources, previous=read_previous(previous) if previous is not None else None)
+                  sources=sources, previous=read_previous(previous) if previous is not None else None,
+                  notes=Path(notes).read_text() if notes is not None else None)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text)
     return out
@@ -619,6 +702,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
     p.add_argument("--previous", type=Path, default=None,
                    help="CSV of an earlier release's lag decay rates to show beside the new ones")
+    p.add_argument("--notes", type=Path, default=None,
+                   help="Markdown file of the study's own discussion, placed after the lag tables")
 
 
 def run_from_args(args: argparse.Namespace) -> int:
@@ -627,16 +712,19 @@ def run_from_args(args: argparse.Namespace) -> int:
         print(f"rotorstab report: {args.results_dir} is not a directory", file=sys.stderr)
         return 2
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(message)s")
-    if args.previous is not None and not args.previous.is_file():
-        print(f"rotorstab report: --previous {args.previous} is not a file", file=sys.stderr)
-        return 2
-    path = report(args.results_dir, args.llfw, args.out, draw=not args.no_figures, previous=args.previous)
+    for flag, value in (("--previous", args.previous), ("--notes", args.notes)):
+        if value is not None and not value.is_file():
+            print(f"rotorstab report: {flag} {value} is not a file", file=sys.stderr)
+            return 2
+    path = report(args.results_dir, args.llfw, args.out, draw=not args.no_figures, previous=args.previous,
+                  notes=args.notes)
     print(path)
     return 0
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m rotorstab.report RESULTS_DIR [--llfw DIR] [--out FILE] [--no-figures] [--previous CSV]``."""
+    """``python -m rotorstab.report RESULTS_DIR [--llfw DIR] [--out FILE] [--no-figures] [--previous CSV]
+    [--notes MD]``."""
     p = argparse.ArgumentParser(prog="rotorstab report", description=__doc__.splitlines()[0])
     add_arguments(p)
     return run_from_args(p.parse_args(argv))

@@ -17,9 +17,9 @@ pytestmark = pytest.mark.slow
 SHARPE = {"blades": 2, "hub_radius": 0.091, "blade_length": 0.8705, "chord": 0.0864, "airfoil": "naca0012"}
 OMEGA = 1000 * np.pi / 30
 RHO = 1.225
-#: moderate resolution: 10 panels, 15 degree steps, lattice 3 rev, particles to 6 rev, 9 rev marched
-HOVER = {"n_panels": 10, "azimuth_step": 15.0, "near_wake_revolutions": 3.0, "particle_max_age_revolutions": 6.0,
-         "steady_min_revolutions": 8.0, "steady_max_revolutions": 9.0}
+#: the default wake (lattice 4 rev, far wake from 4 rev, cut 2 R below the disk; docs/llfw.md) at 12 panels
+#: and 15 degree steps (the defaults take 10 degree)
+HOVER = {"n_panels": 12, "azimuth_step": 15.0}
 
 
 @pytest.fixture(scope="module")
@@ -45,14 +45,14 @@ def _momentum(ds, rotor):
 def test_induced_power_factor_vs_momentum_theory(hover):
     # Reference: momentum theory (Leishman 2006, eq. 2.15 and sec. 3.3.3): the ideal (uniform)
     # inflow v_h = sqrt(T / (2 rho A)) needs the least induced power, T v_h; a real rotor needs
-    # kappa T v_h with kappa ~ 1.1-1.2 (tip loss, non-uniform inflow).  Checked: the lifting-line
-    # induced power sum(dT v_i) / (T v_h) lies in [1.0, 1.3] -- the bound kappa >= 1 is the
-    # momentum-theory minimum, 1.3 the upper end of measured hover kappa.
+    # kappa T v_h with kappa ~ 1.1-1.25 (tip loss, non-uniform inflow; Leishman 2006 sec. 3.3.3,
+    # the range of measured hover rotors).  Checked: the lifting-line induced power
+    # sum(dT v_i) / (T v_h) lies in [1.1, 1.25].  (llfw 0.3.0, wake cut by age: up to 1.4.)
     plugin, rotor, cond, ds, _ = hover
     thrust, vh, ct, sigma = _momentum(ds, rotor)
     dT = rotor.blades * ds.force.sel(component="z").values * plugin._geometry(rotor).width
     kappa = float(np.sum(dT * ds.induced_velocity.values) / (thrust * vh))
-    assert 1.0 <= kappa <= 1.3
+    assert 1.1 <= kappa <= 1.25
     # blade-loading range of Sharpe's 6 degree point: C_T/sigma ~ 0.05 (simple BEM, Leishman eq. 3.63:
     # C_T = sigma a/2 (theta/3 - lambda/2) with a ~ 5.7, lambda = sqrt(C_T/2) gives 0.047)
     assert 0.040 < ct / sigma < 0.058
@@ -60,9 +60,9 @@ def test_induced_power_factor_vs_momentum_theory(hover):
 
 def test_thrust_and_inflow_vs_bem(hover):
     # Reference: the BEM plugin (independent method: annulus momentum + Prandtl tip loss) at the same
-    # condition.  Tolerance 10 % on thrust: BEM and free-wake lifting line differ by 5-10 % in C_T at
-    # the same collective (the wake contraction and tip vortex are modelled, not assumed); the
-    # induced velocity distributions agree to 25 % of v_h in RMS over 0.3 < r/R < 0.9.
+    # condition.  Tolerance 5 % on thrust (issue 13: the two models of the same rotor and polar; the
+    # wake contraction and tip vortex are modelled by the free wake, assumed by BEM); the induced
+    # velocity distributions agree to 15 % of v_h in RMS over 0.3 < r/R < 0.9.
     plugin, rotor, cond, ds, _ = hover
     try:
         bem = get_registry().create("aerodynamics", "bem", {})
@@ -70,13 +70,13 @@ def test_thrust_and_inflow_vs_bem(hover):
         pytest.skip(f"bem plugin unavailable: {exc}")
     r_b = bem.stations(rotor)
     ref = bem.steady(rotor, cond, SectionMotion.zeros(2, r_b.size))
-    assert float(ds.thrust) == pytest.approx(float(ref.thrust), rel=0.10)
+    assert float(ds.thrust) == pytest.approx(float(ref.thrust), rel=0.05)
     _, vh, _, _ = _momentum(ds, rotor)
     r = ds.station.values
     sel = (r / rotor.radius > 0.3) & (r / rotor.radius < 0.9)
     v_bem = np.interp(r[sel], r_b, ref.induced_velocity.values)
     rms = np.sqrt(np.mean((ds.induced_velocity.values[sel] - v_bem) ** 2))
-    assert rms < 0.25 * vh
+    assert rms < 0.15 * vh
 
 
 def _tip_vortex(w):
@@ -126,29 +126,47 @@ def test_tip_vortex_vs_landgrebe(hover):
     assert r[-1] < 0.95 and z[-1] < -0.1
 
 
-def _thrust(**opts):
+def _steady(**opts):
     rotor = Rotor.from_dict(SHARPE)
     cond = OperatingCondition(rotor_speed=OMEGA, collective_pitch=np.radians(6.0))
-    base = {"near_wake_revolutions": 1.5, "particle_max_age_revolutions": 3.0, "steady_min_revolutions": 5.0,
-            "steady_max_revolutions": 5.0}
-    plugin = LiftingLineFreeWake(**{**base, **opts})
+    plugin = LiftingLineFreeWake(**opts)
     n = plugin.options["n_panels"]
-    return float(plugin.steady(rotor, cond, SectionMotion.zeros(2, n)).thrust)
+    return plugin.steady(rotor, cond, SectionMotion.zeros(2, n))
+
+
+def _thrust(**opts):
+    return float(_steady(**opts).thrust)
 
 
 def test_convergence_with_panel_count():
-    # Self-convergence (uniform panels, 15 degree steps): doubling 4 -> 8 -> 16 panels, the thrust
-    # change shrinks (measured 11.5 N then 4.8 N) and the finest pair agrees to 5 %.  Panel counts
-    # closer together are not resolved: the revolution-to-revolution scatter of the free wake
-    # (about 1 %) is then as large as the discretisation change.
-    t4, t8, t16 = (_thrust(n_panels=n, azimuth_step=15.0) for n in (4, 8, 16))
+    # Self-convergence (uniform panels, 15 degree steps): 4 -> 8 -> 16 panels (one particle per
+    # 2, 2 and 4 panels: particles a quarter of the radius wide), the thrust change shrinks and the
+    # finest pair agrees to 3 %.
+    t4, t8, t16 = (_thrust(n_panels=n, azimuth_step=15.0, panels_per_particle=p) for n, p in ((4, 1), (8, 2), (16, 4)))
     assert abs(t16 - t8) < abs(t8 - t4)
-    assert abs(t16 - t8) < 0.05 * t16
+    assert abs(t16 - t8) < 0.03 * t16
 
 
 def test_convergence_with_time_step():
-    # Self-convergence in the azimuth step (8 panels): 30 -> 15 -> 7.5 degree, the change shrinks
-    # and the finest pair agrees to 3 %.
-    t30, t15, t75 = (_thrust(n_panels=8, azimuth_step=a) for a in (30.0, 15.0, 7.5))
+    # Self-convergence in the azimuth step (8 panels, 2 per particle): 30 -> 15 -> 7.5 degree, the
+    # change shrinks and the finest pair agrees to 3 %.
+    t30, t15, t75 = (_thrust(n_panels=8, panels_per_particle=2, azimuth_step=a) for a in (30.0, 15.0, 7.5))
     assert abs(t75 - t15) < abs(t15 - t30)
     assert abs(t75 - t15) < 0.03 * t75
+
+
+def test_converged_in_the_kept_wake_length(hover):
+    # Self-convergence in the wake truncation (issue 13): doubling the kept wake (lattice 4 -> 8
+    # revolutions, free particles to 8, far-wake cut 2 R -> 4 R below the disk) changes thrust and
+    # power by less than 1.5 % and the inflow over 0.2 < r/R < 0.95 by less than 3 % of v_h in RMS.
+    # (The free wake's own revolution-to-revolution scatter is about 0.3 %; llfw 0.3.0, wake cut by
+    # age, moved the 6 degree thrust by 9 % from 4 to 8 revolutions.)
+    _, rotor, _, ds, _ = hover
+    long = _steady(**HOVER, near_wake_revolutions=8.0, free_wake_revolutions=8.0, far_wake_depth=4.0)
+    assert float(long.thrust) == pytest.approx(float(ds.thrust), rel=0.015)
+    assert float(long.power) == pytest.approx(float(ds.power), rel=0.015)
+    _, vh, _, _ = _momentum(ds, rotor)
+    r = ds.station.values / rotor.radius
+    sel = (r > 0.2) & (r < 0.95)
+    diff = long.induced_velocity.values[sel] - ds.induced_velocity.values[sel]
+    assert np.sqrt(np.mean(diff**2)) < 0.03 * vh

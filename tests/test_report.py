@@ -184,6 +184,19 @@ def test_lag_table_reports_the_validation_error():
     assert rp._validation_error(res, "collective_pitch") == {}
 
 
+def test_identification_table_per_case():
+    # one row per case: validation error, the model-free floor, the off-block coherence ratio
+    # (3 Hz / 90 Hz = 0.0333 by construction) and the number of aerodynamic states (NaN padding of
+    # the assembled file not counted)
+    ident = _ident(3.0).assign(
+        validation_error_overall=(("collective_pitch",), [0.05]),
+        validation_error_nonparametric=(("collective_pitch",), [0.04]),
+        lag_pole_real=(("collective_pitch", "lag"), [[-10.0, -20.0, np.nan]]))
+    lines = rp.identification_table({"llfw": ident, "bem": None})
+    assert lines[0].startswith("| collective pitch")
+    assert lines[2] == "| 6 | 0.050 | 0.040 | 0.033 | 2 | - | - | - | - |"
+
+
 def test_previous_release_table(tmp_path):
     # the earlier release's decay rates beside the new ones, the change in per cent (2.0 -> 2.5: +25 %)
     csv = tmp_path / "previous.csv"

@@ -1,19 +1,26 @@
-"""Convergence study of the llfw hover wake on the Sharpe rotor (docs/llfw.md, "Convergence").
+"""Convergence and hover validation of the llfw wake on the Sharpe rotor (docs/llfw.md).
 
-Runs the steady hover state of the ``llfw`` fidelity with its default options
-and with one setting changed at a time (kept wake doubled, far-wake depth
-doubled, lattice doubled, panel count, time step, no far-wake closure) at 3, 6
-and 12 degree collective, and BEM with the same polar, and writes
+``convergence``: the steady hover state of the ``llfw`` fidelity with its
+default options and with one setting changed at a time (kept wake doubled,
+far-wake depth doubled, lattice doubled, panel count, time step, no far-wake
+closure) at 3, 6 and 12 degree collective, and BEM with the same polar:
 
 * ``docs/data/llfw_convergence.csv``: thrust, power, induced-power factor,
-  inflow at r/R = 0.2 ... 0.9, marched revolutions and wall time per run;
+  inflow at r/R = 0.2 ... 0.9, root-panel angle of attack, marched
+  revolutions and wall time per run;
 * ``docs/figures/llfw_convergence.png``: change from the default per setting,
   and the spanwise inflow of llfw (default, kept wake doubled) against BEM.
 
+``collective``: the defaults from 0 to 12 degree, with the diffuse root vortex
+(default) and without it (``root_core_radius: 0``), and BEM:
+``docs/data/llfw_collective.csv`` and ``docs/figures/llfw_collective.png``
+(thrust against BEM, induced-power factor, root-panel angle of attack).
+
 Usage::
 
-    python workflows/llfw_hover_convergence.py            # the whole study (about 30 min on 2 cores)
-    python workflows/llfw_hover_convergence.py --only default "kept wake x2"
+    python workflows/llfw_hover_convergence.py convergence   # about 20 min on 2 cores
+    python workflows/llfw_hover_convergence.py collective    # about 15 min
+    python workflows/llfw_hover_convergence.py convergence --only default "kept wake x2"
 """
 
 from __future__ import annotations
@@ -34,9 +41,10 @@ from rotorstab.registry import get_registry  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 ROTOR = ROOT / "workflows" / "rotors" / "sharpe.yaml"
-CSV = ROOT / "docs" / "data" / "llfw_convergence.csv"
-FIGURE = ROOT / "docs" / "figures" / "llfw_convergence.png"
+DATA = ROOT / "docs" / "data"
+FIGURES = ROOT / "docs" / "figures"
 COLLECTIVES = (3.0, 6.0, 12.0)
+SWEEP = tuple(float(c) for c in range(13))
 RPM = 1000.0
 #: radii (r/R) where the inflow of runs with different panels is compared (linear interpolation)
 STATIONS = np.array([0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])
@@ -52,11 +60,12 @@ def variants(defaults: dict) -> dict[str, dict]:
                          "far_wake_depth": 2 * d["far_wake_depth"]},
         "far-wake depth x2": {"far_wake_depth": 2 * d["far_wake_depth"]},
         "lattice x2": {"near_wake_revolutions": 2 * d["near_wake_revolutions"],
-                       "free_wake_revolutions": d["free_wake_revolutions"] + d["near_wake_revolutions"]},
+                       "free_wake_revolutions": 2 * d["free_wake_revolutions"]},
         "panels x2/3": {"n_panels": int(round(d["n_panels"] * 2 / 3))},
         "panels x4/3": {"n_panels": int(round(d["n_panels"] * 4 / 3))},
         "step x1.5": {"azimuth_step": 1.5 * d["azimuth_step"]},
         "step x0.5": {"azimuth_step": 0.5 * d["azimuth_step"]},
+        "update interval 2": {"wake_update_interval": 2},
         "no far wake": {"far_wake": "none", "particle_max_age_revolutions": 8.0},
     }
 
@@ -83,41 +92,83 @@ def _figures(ds, rotor: Rotor) -> dict:
     dthrust = rotor.blades * ds.force.sel(component="z").values * np.diff(edges)
     vi = ds.induced_velocity.values
     kappa = float(np.sum(dthrust * vi) / (thrust * v_h)) if thrust > 0 else float("nan")
-    out = {"thrust": thrust, "power": float(ds.power), "kappa": kappa}
+    out = {"thrust": thrust, "power": float(ds.power), "kappa": kappa,
+           "root_alpha_deg": float(np.degrees(ds.angle_of_attack.values[0]))}
     out.update({f"inflow_{x:.1f}": float(np.interp(x * rotor.radius, r, vi)) for x in STATIONS})
     return out
 
 
-def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", nargs="*", help="labels of the variants to run (default all)")
-    args = parser.parse_args(argv)
-    rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
-    llfw = get_registry().create("aerodynamics", "llfw", {})
-    runs = variants(dict(llfw.options))
-    labels = args.only or list(runs)
-    rows = []
-    for collective in COLLECTIVES:
-        bem = get_registry().create("aerodynamics", "bem", {"stations": 40})
-        cond = OperatingCondition(rotor_speed=RPM * np.pi / 30.0, collective_pitch=np.radians(collective))
-        ds = bem.steady(rotor, cond, SectionMotion.zeros(1, 40))
-        rows.append({"label": "bem", "collective": collective, **_figures(ds, rotor), "revolutions": 0.0,
-                     "converged": 1, "wall_time": 0.0})
-        for label in labels:
-            row = {"label": label, "collective": collective, **run(rotor, collective, runs[label])}
-            print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()),
-                  flush=True)
-            rows.append(row)
-    CSV.parent.mkdir(parents=True, exist_ok=True)
-    with CSV.open("w", newline="") as f:
+def _bem_row(rotor: Rotor, collective: float) -> dict:
+    bem = get_registry().create("aerodynamics", "bem", {"stations": 40})
+    cond = OperatingCondition(rotor_speed=RPM * np.pi / 30.0, collective_pitch=np.radians(collective))
+    ds = bem.steady(rotor, cond, SectionMotion.zeros(1, 40))
+    return {"label": "bem", "collective": collective, **_figures(ds, rotor), "revolutions": 0.0, "converged": 1,
+            "wall_time": 0.0}
+
+
+def _write(rows: list[dict], path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-    plot(rows)
-    print(f"wrote {CSV} and {FIGURE}")
 
 
-def plot(rows: list[dict]) -> None:
+def _print(row: dict) -> None:
+    print(", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in row.items()), flush=True)
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study", choices=["convergence", "collective"])
+    parser.add_argument("--only", nargs="*", help="convergence: labels of the variants to run (default all)")
+    args = parser.parse_args(argv)
+    rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
+    rows = []
+    if args.study == "convergence":
+        runs = variants(dict(get_registry().create("aerodynamics", "llfw", {}).options))
+        for collective in COLLECTIVES:
+            rows.append(_bem_row(rotor, collective))
+            for label in args.only or list(runs):
+                rows.append({"label": label, "collective": collective, **run(rotor, collective, runs[label])})
+                _print(rows[-1])
+        _write(rows, DATA / "llfw_convergence.csv")
+        plot(rows, FIGURES / "llfw_convergence.png")
+    else:
+        for collective in SWEEP:
+            rows.append(_bem_row(rotor, collective))
+            for label, options in (("default", {}), ("thin root vortex", {"root_core_radius": 0.0})):
+                rows.append({"label": label, "collective": collective, **run(rotor, collective, options)})
+                _print(rows[-1])
+        _write(rows, DATA / "llfw_collective.csv")
+        plot_collective(rows, FIGURES / "llfw_collective.png")
+
+
+def plot_collective(rows: list[dict], path: Path) -> None:
+    """Thrust against BEM, induced-power factor and root-panel angle of attack against collective."""
+    fig, axes = plt.subplots(1, 3, figsize=(13.0, 3.8))
+    for label, style in (("bem", "k-"), ("default", "C0o-"), ("thin root vortex", "C3s--")):
+        sel = [r for r in rows if r["label"] == label]
+        x = [r["collective"] for r in sel]
+        name = "BEM" if label == "bem" else f"llfw, {label}"
+        axes[0].plot(x, [r["thrust"] for r in sel], style, label=name, ms=4)
+        axes[1].plot(x, [r["kappa"] for r in sel], style, label=name, ms=4)
+        axes[2].plot(x, [r["root_alpha_deg"] for r in sel], style, label=name, ms=4)
+    axes[1].axhspan(1.1, 1.25, color="0.9", zorder=0)
+    for ax, label in zip(axes, ("thrust (N)", "induced-power factor (1)", "root panel angle of attack (deg)"),
+                         strict=True):
+        ax.set_xlabel("collective pitch (deg)")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
+    axes[1].set_ylim(0.9, 1.5)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    print(f"wrote {path}")
+
+
+def plot(rows: list[dict], path: Path) -> None:
     """Change from the default per variant (thrust, power, inflow) and inflow against BEM."""
     fig, axes = plt.subplots(1, 1 + len(COLLECTIVES), figsize=(4.2 * (1 + len(COLLECTIVES)), 3.8))
     keys = [f"inflow_{x:.1f}" for x in STATIONS]
@@ -148,9 +199,10 @@ def plot(rows: list[dict]) -> None:
         ax.set_ylabel("induced velocity (m/s)")
         ax.legend(fontsize=8)
     fig.tight_layout()
-    FIGURE.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(FIGURE, dpi=120)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
     plt.close(fig)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":
