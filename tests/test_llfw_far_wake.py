@@ -50,3 +50,46 @@ def test_momentum_strength_of_uniform_circulation():
     thrust_over_rho = n_blade * omega * gamma_b * (R**2 - r0**2) / 2.0
     assert strength == pytest.approx(np.sqrt(thrust_over_rho / (np.pi * rw**2)), rel=1e-12)
     assert momentum_strength(np.full((n_blade, 8), -gamma_b), edges, omega, rw) == 0.0
+
+
+def _helix_wake(dt: float, omega: float, steps: np.ndarray, tags: np.ndarray):
+    """A wake whose particles lie on known helices: tag t at age m dt sits at radius 0.7 + 0.1 t,
+    azimuth psi_t - Omega m dt (emitted by a blade turning at Omega) and height -0.2 m dt."""
+    from rotorstab_llfw.wake import WakeState
+
+    age = steps * dt
+    rad = 0.7 + 0.1 * tags
+    psi = np.pi * tags - omega * age
+    pos = np.stack([rad * np.cos(psi), rad * np.sin(psi), -0.2 * age], axis=-1)
+    nodes = np.zeros((1, 3, 2, 3))
+    nodes[0, :, 1, 0] = 1.0
+    nodes[0, :, :, 2] = -0.01 * np.arange(3)[:, None]
+    return WakeState(nodes=nodes, gamma=np.zeros((1, 2, 1)), row_age=np.arange(3) * dt,
+                     gamma_converted=np.zeros((1, 1)), particle_position=pos, particle_alpha=np.zeros_like(pos),
+                     particle_sigma=np.full(age.size, 0.1), particle_age=age, particle_tag=tags), pos
+
+def test_frozen_wake_is_the_periodic_state_turned_with_the_rotor():
+    # Reference: hover periodicity (the wake is steady in the rotating frame): the particle of age
+    # (m + k) dt at time k dt is where the state at time 0 has its particle of that age, turned by
+    # Omega k dt; here the exact helix of _helix_wake.  A particle missing from the state (one of tag
+    # 1 at age 7 dt) is filled in on the same helix, and a group's particles leave past its oldest age.
+    from rotorstab_llfw.frozen_wake import FrozenWakeGeometry
+    from rotorstab_llfw.lifting_line import rotation_z
+
+    dt, omega = 1e-3, 100.0
+    steps = np.concatenate([np.arange(5, 20), np.delete(np.arange(5, 15), 2)])
+    tags = np.concatenate([np.zeros(15, int), np.ones(9, int)])
+    wake, _ = _helix_wake(dt, omega, steps, tags)
+    frozen = FrozenWakeGeometry(wake, dt, omega)
+    k = 3
+    query_steps = np.concatenate([np.arange(5, 22), np.arange(5, 16)])
+    query_tags = np.concatenate([np.zeros(17, int), np.ones(11, int)])
+    keep, pos = frozen.particles(query_steps * dt, query_tags, k * dt)
+    expect_keep = np.concatenate([np.arange(5, 22) <= 19, np.arange(5, 16) <= 14])
+    assert np.array_equal(keep, expect_keep)
+    _, exact = _helix_wake(dt, omega, query_steps[keep], query_tags[keep])
+    np.testing.assert_allclose(pos, exact @ rotation_z(omega * k * dt).T, atol=1e-12)
+    # the lattice: the state's rows turned, and one extrapolated row for the conversion
+    nodes = frozen.nodes(k * dt)
+    np.testing.assert_allclose(nodes[:, :3], wake.nodes @ rotation_z(omega * k * dt).T, atol=1e-15)
+    np.testing.assert_allclose(nodes[0, 3, :, 2], -0.03, atol=1e-15)

@@ -113,10 +113,14 @@ def test_shared_twin_replays_exactly(marched):
     assert fresh.reference is not first.reference
     for a, b in zip(forces, forces_fresh, strict=True):
         np.testing.assert_array_equal(a, b)
-    # another time grid: a private twin, equal to a fresh one on that grid
+    # in the frozen periodic wake (the default) a run keeps its step: another grid is an error
+    with pytest.raises(ValueError, match="frozen periodic wake must step"):
+        run([0.5 * k * dt for k in range(1, 4)])
+    # with perturbation_wake: reference another time grid gets a private twin, equal to a fresh one
+    plugin = LiftingLineFreeWake(**TINY, perturbation_wake="reference")
+    run(grid)
     half = [0.5 * k * dt for k in range(1, 4)]
     other, forces_half = run(half)
-    assert other.reference is not fresh.reference
     plugin._twins.clear()
     _, forces_half_fresh = run(half)
     for a, b in zip(forces_half, forces_half_fresh, strict=True):
@@ -234,12 +238,13 @@ def test_a_shared_twin_is_replayed_only_at_the_very_same_times():
     grid = [k * dt for k in range(1, 4)]
     off = [np.nextafter(t, np.inf) for t in grid]
     moved = _bent()
-    plugin = LiftingLineFreeWake(**TINY)
+    options = {**TINY, "perturbation_wake": "reference"}  # free steps (frozen: one step, tested above)
+    plugin = LiftingLineFreeWake(**options)
     shared = plugin.simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
     _advance(shared, moved, grid)
     other = plugin.simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
     forces = _advance(other, moved, off)
     assert other.reference is not shared.reference
-    fresh = LiftingLineFreeWake(**TINY).simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
+    fresh = LiftingLineFreeWake(**options).simulation(rotor, cond, SectionMotion.zeros(2, 6), dt)
     for a, b in zip(forces, _advance(fresh, moved, off), strict=True):
         np.testing.assert_array_equal(a, b)

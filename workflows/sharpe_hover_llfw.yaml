@@ -32,9 +32,9 @@ models:
     # lattice rows older than half a revolution convected with their velocity of the previous step every other
     # step: two thirds of the cost (docs/llfw.md and docs/sharpe.md give the effect on thrust and lag decay)
     wake_update_interval: 2
-    # identification runs: the perturbed wake moves with the unperturbed twin's free-wake geometry, so the
-    # two wakes cannot part chaotically (the plugin's default; docs/llfw.md)
-    perturbation_wake: reference
+    # identification runs: the perturbed and twin runs move with the periodic wake of the steady state, turning
+    # with the rotor (the frozen-wake linearisation; the plugin's default; docs/llfw.md)
+    perturbation_wake: frozen
   structure:
     plugin: timoshenko
     elements: 20

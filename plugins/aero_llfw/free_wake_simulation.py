@@ -32,6 +32,7 @@ from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
 
 from . import biot_savart as bs
 from .far_wake import VortexCylinder, momentum_strength
+from .frozen_wake import FrozenWakeGeometry
 from .lifting_line import BladeGeometry, SectionState, angle_of_attack, relative_velocity, section_loads, section_state
 from .wake import (
     CoreModel,
@@ -146,6 +147,8 @@ class FreeWakeSimulation:
         #: if set: the convected geometry of this step, taken from a reference run instead of
         #: convecting this wake (see ``TwinSimulation``, ``perturbation_wake: reference``)
         self.follow_geometry: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        #: if set: every step takes the geometry of this periodic wake (``perturbation_wake: frozen``)
+        self.frozen: FrozenWakeGeometry | None = None
         #: the far-wake closure follows the bound circulation and the kept wake at every step; False
         #: holds it at the start wake's (for perturbation runs: the far wake, many revolutions of
         #: convection below the disk, does not respond within the identification band)
@@ -179,10 +182,19 @@ class FreeWakeSimulation:
         self.core.reference_circulation = float(np.abs(self.bound_gamma).max())
         sec_new = section_state(self.geom, self.condition, motion, t_new)
         followed, self.follow_geometry = self.follow_geometry, None
-        new = self._convected(sec_new, dt) if followed is None else self._followed(sec_new, dt, followed[0])
+        if self.frozen is not None:
+            if not np.isclose(dt, self.frozen.time_step, rtol=1e-9, atol=0.0):
+                raise ValueError(f"a run in the frozen periodic wake must step {self.frozen.time_step} s, not {dt} s")
+            new = self._followed(sec_new, dt, self.frozen.nodes(t_new))
+        elif followed is not None:
+            new = self._followed(sec_new, dt, followed[0])
+        else:
+            new = self._convected(sec_new, dt)
         nodes_before = new.nodes.copy() if self.record_geometry is not None else None
         convert_oldest_rows(new, s.near_wake_age, s.panels_per_particle, self.core, s.particle_core_factor)
-        if followed is None:
+        if self.frozen is not None:
+            keep, frozen_positions = self.frozen.particles(new.particle_age, new.particle_tag, t_new)
+        elif followed is None:
             keep, aged, deep = particles_to_keep(new, s.particle_max_age, s.far_wake_depth)
             self.particles_aged_out |= aged
             self.wake_reached_depth |= deep
@@ -191,6 +203,8 @@ class FreeWakeSimulation:
             if keep.shape != new.particle_age.shape:
                 raise ValueError("the followed geometry does not match this wake (another run's steps?)")
         drop_particles(new, keep)
+        if self.frozen is not None:
+            new.particle_position = frozen_positions
         if s.far_wake_depth is not None and self.update_far_wake:
             new.far_wake = self._far_wake(new)
         if followed is not None:
@@ -279,6 +293,7 @@ class FreeWakeSimulation:
             particle_alpha=alpha,
             particle_sigma=wake.particle_sigma.copy(),
             particle_age=wake.particle_age + dt,
+            particle_tag=wake.particle_tag.copy(),
             far_wake=wake.far_wake,
         )
 
@@ -324,6 +339,7 @@ class FreeWakeSimulation:
                 particle_alpha=wake.particle_alpha if stretch is None else wake.particle_alpha + dt * stretch,
                 particle_sigma=wake.particle_sigma,
                 particle_age=wake.particle_age + dt,
+                particle_tag=wake.particle_tag,
                 far_wake=wake.far_wake,
             )
             u1 = np.empty_like(pts)
@@ -350,6 +366,7 @@ class FreeWakeSimulation:
             particle_alpha=wake.particle_alpha if stretch is None else wake.particle_alpha + dt * stretch,
             particle_sigma=wake.particle_sigma.copy(),
             particle_age=wake.particle_age + dt,
+            particle_tag=wake.particle_tag.copy(),
             far_wake=wake.far_wake,
         )
         return new

@@ -23,6 +23,7 @@ from rotorstab.roles import AerodynamicFidelity
 from rotorstab.rotor import Rotor
 
 from .free_wake_simulation import FreeWakeSimulation, WakeSettings
+from .frozen_wake import FrozenWakeGeometry, symmetric_wake
 from .lifting_line import BladeGeometry, section_state
 from .reference_run import ReferenceRun, TwinSimulation, steady_loads
 from .wake import CoreModel, WakeState
@@ -105,11 +106,13 @@ _OPTIONS: dict[str, Any] = {
                                              "returns steady + (perturbed - twin) loads: removes the aperiodic "
                                              "free-wake scatter from the response (one twin per worker, shared by "
                                              "the runs of an identification)"},
-    "perturbation_wake": {"type": "string", "enum": ["free", "reference"], "default": "reference",
-                          "description": "with reference_subtraction: 'reference' moves the perturbed run's wake "
-                                         "with the twin's free-wake geometry (strengths respond to the motion, "
-                                         "the geometry perturbation is left out): no chaotic parting of the two "
-                                         "wakes, and cheaper; 'free' convects it freely"},
+    "perturbation_wake": {"type": "string", "enum": ["free", "reference", "frozen"], "default": "frozen",
+                          "description": "the wake geometry of the identification runs: 'frozen' takes the periodic "
+                                         "hover wake of the steady state, turning with the rotor (the frozen-wake "
+                                         "linearisation; needs identification steps equal to azimuth_step); "
+                                         "'reference' the free-wake geometry of an unperturbed twin marched from "
+                                         "it; 'free' convects it freely. The strengths always respond to the "
+                                         "motion (docs/llfw.md)"},
     "wake_update_interval": {"type": "integer", "minimum": 1, "default": 1,
                              "description": "full Biot-Savart update of the wake convection every this many steps; "
                                             "in between, lattice rows older than wake_update_fresh_revolutions move "
@@ -266,9 +269,13 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     def _steady_time_step(self, condition: OperatingCondition) -> float:
         return np.radians(float(self.options["azimuth_step"])) / condition.rotor_speed
 
-    def _steady_state(self, rotor: Rotor, condition: OperatingCondition,
-                      motion: SectionMotion) -> tuple[str, _SteadyState]:
+    def _steady_state(self, rotor: Rotor, condition: OperatingCondition, motion: SectionMotion,
+                      time_step: float | None = None) -> tuple[str, _SteadyState]:
         """The periodic state of the static part of ``motion`` and its key (base key plus deformation).
+
+        Marched at ``azimuth_step``, or at ``time_step`` (s) if given and
+        different (a run in the frozen periodic wake needs the state of its
+        own step).
 
         A function of its arguments alone: the undeformed blade's wake is
         marched from rest (or taken from the memo, where it was marched from
@@ -279,8 +286,11 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         """
         static = _static(_all_blades(motion, rotor.blades))
         base = self._base_key(rotor, condition)
-        key = digest(base, static.displacement, static.rotation)
         dt = self._steady_time_step(condition)
+        if time_step is not None and not np.isclose(float(time_step), dt, rtol=1e-9, atol=0.0):
+            dt = float(time_step)
+            base = digest(base, dt)
+        key = digest(base, static.displacement, static.rotation)
         undeformed = SectionMotion.zeros(rotor.blades, static.displacement.shape[1])
         marched = self._marched.get(base, lambda: self._march(rotor, condition, undeformed, dt))
         if not (np.any(static.displacement) or np.any(static.rotation)):
@@ -433,25 +443,34 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         function of that state and the time step, so a shared one replays bit
         for bit what a fresh one marches.
         """
-        key, state = self._steady_state(rotor, condition, motion)
+        frozen_mode = self.options["perturbation_wake"] == "frozen"
+        # the frozen periodic wake must be the state of this very step: marched at it if it is not azimuth_step
+        key, state = self._steady_state(rotor, condition, motion, time_step if frozen_mode else None)
         start = _all_blades(motion, rotor.blades)
-        sim = self.new_simulation(rotor, condition, start, time_step, wake=state.wake.copy(),
-                                  bound_gamma=state.bound_gamma)
+        wake, bound_gamma = state.wake, state.bound_gamma
+        frozen = None
+        if frozen_mode:
+            wake, bound_gamma = symmetric_wake(wake, bound_gamma)
+            frozen = FrozenWakeGeometry(wake, float(time_step), condition.rotor_speed)
+        sim = self.new_simulation(rotor, condition, start, time_step, wake=wake.copy(), bound_gamma=bound_gamma)
         sim.update_far_wake = False  # the far wake does not respond within the identification band
+        sim.frozen = frozen
         if not self.options["reference_subtraction"]:
             return sim
         static = _static(start)
         follow = self.options["perturbation_wake"] == "reference"
 
         def new_reference() -> ReferenceRun:
-            twin = self.new_simulation(rotor, condition, static, time_step, wake=state.wake.copy(),
-                                       bound_gamma=state.bound_gamma)
+            twin = self.new_simulation(rotor, condition, static, time_step, wake=wake.copy(),
+                                       bound_gamma=bound_gamma)
             twin.update_far_wake = False
+            twin.frozen = frozen
             return ReferenceRun(twin, static, record_geometry=follow)
 
         # every identification run of a case starts from this state at this step: one twin serves them all
         twin = self._twins.get((key, float(time_step)), new_reference)
-        ds = state.dataset
+        # the loads are those of steady() plus the perturbation, also when the wake is another step's
+        ds = self._steady_state(rotor, condition, motion)[1].dataset
         steady = steady_loads(ds["force"].transpose("station", "component").values,
                               ds["moment"].transpose("station", "component").values, start.displacement.shape)
         return TwinSimulation(sim, twin, new_reference, steady, follow_geometry=follow)

@@ -107,6 +107,8 @@ class WakeState:
         Particle positions (m) and vector strengths (m^3/s).
     particle_sigma, particle_age : ndarray (p,)
         Particle core sizes (m) and ages since emission from the blade (s).
+    particle_tag : ndarray (p,) of int
+        Which blade and panel group made each particle: ``blade * groups + group``.
     far_wake : VortexCylinder or None
         The far-wake closure below the kept wake (:mod:`rotorstab_llfw.far_wake`).
     """
@@ -119,6 +121,7 @@ class WakeState:
     particle_alpha: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     particle_sigma: np.ndarray = field(default_factory=lambda: np.zeros(0))
     particle_age: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    particle_tag: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     far_wake: VortexCylinder | None = None
 
     @classmethod
@@ -232,7 +235,11 @@ def convert_oldest_rows(state: WakeState, near_wake_age: float, panels_per_parti
     group, length of its trailed filaments, filament core radius)``.
     """
     converted = 0
-    while state.n_rings > 0 and state.row_age[-2] > near_wake_age:
+    # ages are sums of steps: a row of nominally the near-wake age is kept whatever the round-off
+    # (otherwise the lattice length would flicker by a row, and a run on a frozen periodic wake
+    # would lose step with it)
+    limit = near_wake_age * (1.0 + 1e-9)
+    while state.n_rings > 0 and state.row_age[-2] > limit:
         _convert_last_ring_row(state, panels_per_particle, core, core_factor)
         converted += 1
     return converted
@@ -257,9 +264,10 @@ def _convert_last_ring_row(state: WakeState, k: int, core: CoreModel, core_facto
     age_t = 0.5 * (state.row_age[a] + state.row_age[a + 1])
     age_s = state.row_age[a + 1]
     groups = [(j0, min(j0 + k, n)) for j0 in range(0, n, k)]
-    pos, alp, sig = [], [], []
+    pos, alp, sig, tag = [], [], [], []
     for b in range(nb):
-        for j0, j1 in groups:
+        for group, (j0, j1) in enumerate(groups):
+            tag.append(b * len(groups) + group)
             # trailed filaments at the group's nodes j0..j1, boundary ones shared half-half
             w = np.ones(j1 - j0 + 1)
             if j0 > 0:
@@ -290,6 +298,7 @@ def _convert_last_ring_row(state: WakeState, k: int, core: CoreModel, core_facto
     state.particle_alpha = np.concatenate([state.particle_alpha, np.array(alp)])
     state.particle_sigma = np.concatenate([state.particle_sigma, np.array(sig)])
     state.particle_age = np.concatenate([state.particle_age, np.full(len(sig), age_s)])
+    state.particle_tag = np.concatenate([state.particle_tag, np.array(tag, dtype=np.int64)])
     state.gamma_converted = g.copy()
     state.nodes = nodes[:, :-1].copy()
     state.gamma = state.gamma[:, :-1].copy()
@@ -313,6 +322,7 @@ def drop_particles(state: WakeState, keep: np.ndarray) -> None:
         state.particle_alpha = state.particle_alpha[keep]
         state.particle_sigma = state.particle_sigma[keep]
         state.particle_age = state.particle_age[keep]
+        state.particle_tag = state.particle_tag[keep]
 
 
 def source_filaments(state: WakeState, core: CoreModel,
