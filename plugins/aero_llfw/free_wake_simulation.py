@@ -44,7 +44,7 @@ from .wake import (
     wake_velocity,
 )
 
-__all__ = ["WakeSettings", "FreeWakeSimulation"]
+__all__ = ["WakeSettings", "FreeWakeSimulation", "RecordedStep"]
 
 Coefficients = Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 
@@ -72,6 +72,35 @@ class WakeSettings:
     #: ``far_wake_blend`` (s); None: all particles free
     free_age: float | None = None
     far_wake_blend: float = 0.0
+
+
+@dataclass(frozen=True)
+class RecordedStep:
+    """The wake geometry of one step of a run, for runs that follow it (``perturbation_wake: reference``).
+
+    Attributes
+    ----------
+    lattice : ndarray (n_blade, A + 2, n + 1, 3)
+        The convected lattice nodes before the conversion into particles (m).
+    keep : ndarray (p,) of bool
+        The particles kept after the conversion (removal by age and depth).
+    positions : ndarray (k, 3)
+        Their positions (m).
+    """
+
+    lattice: np.ndarray
+    keep: np.ndarray
+    positions: np.ndarray
+
+    def nodes(self, time: float) -> np.ndarray:
+        """The lattice (the step's own: ``time`` is not needed)."""
+        return self.lattice
+
+    def particles(self, age: np.ndarray, tag: np.ndarray, time: float) -> tuple[np.ndarray, np.ndarray]:
+        """The particles kept and their positions, for a run whose particles have ``age`` and ``tag``."""
+        if self.keep.shape != np.shape(age):
+            raise ValueError("the followed geometry does not match this wake (another run's steps?)")
+        return self.keep, self.positions.copy()
 
 
 @dataclass
@@ -140,13 +169,11 @@ class FreeWakeSimulation:
         # node velocities of the last full wake update (for update_interval > 1), and the steps since
         self._node_velocity: np.ndarray | None = None
         self._stale_steps = 0
-        #: if a list: the wake geometry of every step is appended, for runs that follow this one's:
-        #: the convected lattice nodes before the oldest rows turn into particles, the mask of the
-        #: particles kept after the conversion (removal by age and depth), and their positions
-        self.record_geometry: list[tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
+        #: if a list: the wake geometry of every step is appended, for runs that follow this one's
+        self.record_geometry: list[RecordedStep] | None = None
         #: if set: the convected geometry of this step, taken from a reference run instead of
         #: convecting this wake (see ``TwinSimulation``, ``perturbation_wake: reference``)
-        self.follow_geometry: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.follow_geometry: RecordedStep | None = None
         #: if set: every step takes the geometry of this periodic wake (``perturbation_wake: frozen``)
         self.frozen: FrozenWakeGeometry | None = None
         #: the far-wake closure follows the bound circulation and the kept wake at every step; False
@@ -181,39 +208,33 @@ class FreeWakeSimulation:
         t_new = self.time + dt
         self.core.reference_circulation = float(np.abs(self.bound_gamma).max())
         sec_new = section_state(self.geom, self.condition, motion, t_new)
-        followed, self.follow_geometry = self.follow_geometry, None
-        if self.frozen is not None:
-            if not np.isclose(dt, self.frozen.time_step, rtol=1e-9, atol=0.0):
-                raise ValueError(f"a run in the frozen periodic wake must step {self.frozen.time_step} s, not {dt} s")
-            new = self._followed(sec_new, dt, self.frozen.nodes(t_new))
-        elif followed is not None:
-            new = self._followed(sec_new, dt, followed[0])
-        else:
+        # where the wake goes: convected here, or taken from a geometry (a twin's recorded step, or the
+        # frozen periodic wake), whose lattice, particle removals and positions this run then shares
+        source, self.follow_geometry = self.frozen or self.follow_geometry, None
+        if source is None:
             new = self._convected(sec_new, dt)
+        else:
+            if self.frozen is not None and not np.isclose(dt, self.frozen.time_step, rtol=1e-9, atol=0.0):
+                raise ValueError(f"a run in the frozen periodic wake must step {self.frozen.time_step} s, not {dt} s")
+            new = self._followed(sec_new, dt, source.nodes(t_new))
         nodes_before = new.nodes.copy() if self.record_geometry is not None else None
         convert_oldest_rows(new, s.near_wake_age, s.panels_per_particle, self.core, s.particle_core_factor)
-        if self.frozen is not None:
-            keep, frozen_positions = self.frozen.particles(new.particle_age, new.particle_tag, t_new)
-        elif followed is None:
+        if source is None:
             keep, aged, deep = particles_to_keep(new, s.particle_max_age, s.far_wake_depth)
             self.particles_aged_out |= aged
             self.wake_reached_depth |= deep
-        else:  # the reference's removals: which particle leaves by depth depends on the geometry
-            keep = followed[1]
-            if keep.shape != new.particle_age.shape:
-                raise ValueError("the followed geometry does not match this wake (another run's steps?)")
-        drop_particles(new, keep)
-        if self.frozen is not None:
-            new.particle_position = frozen_positions
+            drop_particles(new, keep)
+        else:
+            # every particle where the geometry has it, also those just made (at the impulse centre of
+            # this run's strengths, which for a group of small net circulation can lie far from the
+            # reference's): the runs share one geometry
+            keep, positions = source.particles(new.particle_age, new.particle_tag, t_new)
+            drop_particles(new, keep)
+            new.particle_position = positions
         if s.far_wake_depth is not None and self.update_far_wake:
             new.far_wake = self._far_wake(new)
-        if followed is not None:
-            # every particle where the reference has it, also those just made (at the impulse centre
-            # of this run's strengths, which for a group of small net circulation can lie far from the
-            # reference's): the two wakes share one geometry
-            new.particle_position = followed[2].copy()
         if self.record_geometry is not None:
-            self.record_geometry.append((nodes_before, keep, new.particle_position.copy()))
+            self.record_geometry.append(RecordedStep(nodes_before, keep, new.particle_position.copy()))
         if self._node_velocity is not None:
             self._node_velocity = self._node_velocity[:, :new.nodes.shape[1]]
         self.wake = new
@@ -265,15 +286,15 @@ class FreeWakeSimulation:
                               rotor_radius=float(self.geom.edges[-1]))
 
     def _followed(self, sec_new: SectionState, dt: float, nodes: np.ndarray) -> WakeState:
-        """The wake after a step on the reference run's convected lattice, with this run's strengths.
+        """The wake after a step on a given lattice (a twin's, or the frozen periodic wake's), this run's strengths.
 
-        Row 0 follows this run's blades; the older rows take the reference's
-        convected positions of this step (``nodes``, before its conversion to
-        particles), the particles the reference's positions after it (in
-        :meth:`step`); circulations shift with the rows and the particles
-        stretch in this run's own velocity field.  The linearisation about the
-        reference with the geometry perturbation left out: no free convection
-        here, so no chaotic parting of the two wakes.
+        Row 0 follows this run's blades; the older rows take the given
+        positions of this step (``nodes``, before the conversion to
+        particles), the particles theirs after it (in :meth:`step`);
+        circulations shift with the rows and the particles stretch in this
+        run's own velocity field.  The linearisation about the reference with
+        the geometry perturbation left out: no free convection here, so no
+        chaotic parting of two wakes.
         """
         s = self.settings
         wake = self.wake

@@ -24,7 +24,7 @@ from collections.abc import Callable
 import numpy as np
 from rotorstab.kinematics import SectionLoads, SectionMotion
 
-from .free_wake_simulation import FreeWakeSimulation
+from .free_wake_simulation import FreeWakeSimulation, RecordedStep
 
 __all__ = ["ReferenceRun", "TwinSimulation"]
 
@@ -60,9 +60,8 @@ class ReferenceRun:
         self.__dict__.update(state)
         self._lock = threading.Lock()
 
-    def geometry(self, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Wake geometry of step ``index``: lattice nodes before the conversion, particles kept after it, their
-        positions."""
+    def geometry(self, index: int) -> RecordedStep:
+        """Wake geometry of step ``index``."""
         return self.sim.record_geometry[index]
 
     def loads_at(self, index: int, time: float) -> SectionLoads | None:
