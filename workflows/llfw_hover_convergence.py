@@ -11,8 +11,8 @@ closure) at 3, 6 and 12 degree collective, and BEM with the same polar:
 * ``docs/figures/llfw_convergence.png``: change from the default per setting,
   and the spanwise inflow of llfw (default, kept wake doubled) against BEM.
 
-``collective``: the defaults from 0 to 12 degree, with the diffuse root vortex
-(default) and without it (``root_core_radius: 0``), and BEM:
+``collective``: the defaults from 0 to 12 degree, with the default vortex core
+(half a chord) and the earlier thin one (``core_radius: 0.2``), and BEM:
 ``docs/data/llfw_collective.csv`` and ``docs/figures/llfw_collective.png``
 (thrust against BEM, induced-power factor, root-panel angle of attack).
 
@@ -137,7 +137,7 @@ def main(argv: list[str] | None = None) -> None:
     else:
         for collective in SWEEP:
             rows.append(_bem_row(rotor, collective))
-            for label, options in (("default", {}), ("thin root vortex", {"root_core_radius": 0.0})):
+            for label, options in (("default", {}), ("thin core", {"core_radius": 0.2})):
                 rows.append({"label": label, "collective": collective, **run(rotor, collective, options)})
                 _print(rows[-1])
         _write(rows, DATA / "llfw_collective.csv")
@@ -147,7 +147,7 @@ def main(argv: list[str] | None = None) -> None:
 def plot_collective(rows: list[dict], path: Path) -> None:
     """Thrust against BEM, induced-power factor and root-panel angle of attack against collective."""
     fig, axes = plt.subplots(1, 3, figsize=(13.0, 3.8))
-    for label, style in (("bem", "k-"), ("default", "C0o-"), ("thin root vortex", "C3s--")):
+    for label, style in (("bem", "k-"), ("default", "C0o-"), ("thin core", "C3s--")):
         sel = [r for r in rows if r["label"] == label]
         x = [r["collective"] for r in sel]
         name = "BEM" if label == "bem" else f"llfw, {label}"

@@ -28,7 +28,7 @@ models:
     free_wake_revolutions: 4         # particles convect freely from 4 revolutions, blended into the far wake by 5
     far_wake_depth: 2                # rotor radii below the disk: particles removed, vortex cylinder below
     panels_per_particle: 3           # 3 lattice panels merged into one vortex particle
-    root_core_radius: 1.0            # chords: a diffuse root vortex (smooth root angle of attack in collective)
+    core_radius: 0.5                 # chords, initial vortex core: smooth blade-vortex passages at low thrust
     # lattice rows older than half a revolution convected with their velocity of the previous step every other
     # step: two thirds of the cost (docs/llfw.md and docs/sharpe.md give the effect on thrust and lag decay)
     wake_update_interval: 2

@@ -184,6 +184,7 @@ class FreeWakeSimulation:
         self.wake_reached_depth = False
         #: particles have reached their age limit
         self.particles_aged_out = False
+        self._far_gamma: np.ndarray | None = None  # the circulation the far wake sees (see _far_wake)
 
     # -- the AeroSimulation protocol -------------------------------------------
     def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
@@ -280,7 +281,14 @@ class FreeWakeSimulation:
             top = max(top, float(wake.nodes[..., 2].min()))
             if wake.n_particles:
                 top = max(-s.far_wake_depth, min(top, float(wake.particle_position[:, 2].min())))
-        strength = momentum_strength(self.bound_gamma, self.geom.edges, self.condition.rotor_speed,
+        # the far wake, revolutions of convection below the disk, sees the circulation averaged over
+        # about a revolution (an exponential mean): the instantaneous value of a low-thrust wake,
+        # scattering by its own order from step to step, made the closure, and through it the
+        # marching, jump
+        weight = min(1.0, self.time_step * self.condition.rotor_speed / (2.0 * np.pi))
+        previous = self.bound_gamma if self._far_gamma is None else self._far_gamma
+        self._far_gamma = (1.0 - weight) * previous + weight * self.bound_gamma
+        strength = momentum_strength(self._far_gamma, self.geom.edges, self.condition.rotor_speed,
                                      s.far_wake_radius)
         return VortexCylinder(top=top, radius=s.far_wake_radius, strength=strength,
                               rotor_radius=float(self.geom.edges[-1]))
@@ -469,8 +477,7 @@ class FreeWakeSimulation:
         end = np.stack([p0[:, 1:], p1[:, 1:], p1[:, :-1], p1[:, 1:]], axis=2)
         sign = np.array([1.0, -1.0, -1.0, 1.0])
         ages = np.array([0.0, age1, 0.5 * age1, 0.5 * age1])
-        rc = np.array(np.broadcast_to(self.core.radius(ages), (nb, n, 4)))
-        rc[:, 0, 2] = np.maximum(rc[:, 0, 2], self.core.root_radius)  # the root panel's trailed root filament
+        rc = np.broadcast_to(self.core.radius(ages), (nb, n, 4))
         infl = bs.filament_influence(cps, start.reshape(-1, 3), end.reshape(-1, 3), rc.reshape(-1))
         infl = (infl.reshape(cps.shape[0], nb * n, 4, 3) * sign[None, None, :, None]).sum(axis=2)
         return infl.reshape(nb, n, nb * n, 3)

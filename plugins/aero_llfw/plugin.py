@@ -65,11 +65,10 @@ _OPTIONS: dict[str, Any] = {
                              "description": "particle core size over the size of its panel group (1)"},
     "particle_stretching": {"type": "boolean", "default": True,
                             "description": "integrate the vortex stretching of the particles"},
-    "core_radius": {"type": "number", "exclusiveMinimum": 0, "default": 0.2,
-                    "description": "initial Vatistas core radius of the wake filaments (fraction of chord)"},
-    "root_core_radius": {"type": "number", "minimum": 0, "default": 1.0,
-                         "description": "smallest core radius of the vortex trailed from the blade root "
-                                        "(fraction of chord): a diffuse root vortex (docs/llfw.md)"},
+    "core_radius": {"type": "number", "exclusiveMinimum": 0, "default": 0.5,
+                    "description": "initial Vatistas core radius of the wake filaments (fraction of chord); 0.5: "
+                                   "the returning tip vortex passes the next blade smoothly at low thrust and 10 "
+                                   "degree steps (docs/llfw.md)"},
     "turbulence_coefficient": {"type": "number", "minimum": 0, "default": 1e-4,
                                "description": "Squire's a1 in the core growth delta = 1 + a1 Gamma/nu (1)"},
     "wake_integration": {"type": "string", "enum": ["heun", "euler"], "default": "heun",
@@ -236,8 +235,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     def _core(self, rotor: Rotor, geom: BladeGeometry, condition: OperatingCondition) -> CoreModel:
         c_ref = float(np.mean(geom.chord))
         return CoreModel(float(self.options["core_radius"]) * c_ref, condition.kinematic_viscosity,
-                         float(self.options["turbulence_coefficient"]),
-                         root_radius=float(self.options["root_core_radius"]) * c_ref)
+                         float(self.options["turbulence_coefficient"]))
 
     def _summation(self):
         if self.options["fast_summation"] == "tree":

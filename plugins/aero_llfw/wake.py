@@ -68,20 +68,12 @@ class CoreModel:
         Squire's a1 (1).
     reference_circulation : float
         Gamma_v (m^2/s).
-    root_radius : float
-        Smallest core radius of the filaments trailed from the blade root (m):
-        the root vortex leaves a lifting line that ends at the cutout, where
-        the real blade meets its root fitting and hub, and rolls up into a
-        diffuse hub vortex (Leishman 2006, sec. 10.4); left thin, it stays
-        near the disk right below the root control point and makes the root
-        panel's angle of attack jump from one collective to the next.
     """
 
     initial_radius: float
     kinematic_viscosity: float
     turbulence_coefficient: float
     reference_circulation: float = 0.0
-    root_radius: float = 0.0
 
     def radius(self, age: np.ndarray, circulation: np.ndarray | None = None) -> np.ndarray:
         """Core radius (m) of filaments of the given age (s); ``circulation`` is ignored (see above)."""
@@ -219,10 +211,6 @@ def lattice_filaments(state: WakeState, core: CoreModel | None,
         age_trail = np.broadcast_to(0.5 * (state.row_age[:-1] + state.row_age[1:])[None, :, None], trail_g.shape)
         age = np.concatenate([age_span[:, 0].ravel(), age_span[:, 1:].ravel(), age_trail.ravel()])
         rc = core.radius(age, gam)
-        root = np.zeros(trail_g.shape, bool)
-        root[:, :, 0] = True
-        root = np.concatenate([np.zeros(span_g[:, 0].size + span_g[:, 1:].size, bool), root.ravel()])
-        rc = np.where(root, np.maximum(rc, core.root_radius), rc)
     return start, end, gam, rc
 
 
