@@ -2,8 +2,8 @@
 
 ``convergence``: the steady hover state of the ``llfw`` fidelity with its
 default options and with one setting changed at a time (kept wake doubled,
-far-wake depth doubled, lattice doubled, panel count, time step, no far-wake
-closure) at 3, 6 and 12 degree collective, and BEM with the same polar:
+far-wake depth doubled, lattice doubled, panel count, time step, sub-sampled
+convection, no far-wake closure) at 3, 6 and 12 degree collective, and BEM with the same polar:
 
 * ``docs/data/llfw_convergence.csv``: thrust, power, induced-power factor,
   inflow at r/R = 0.2 ... 0.9, root-panel angle of attack, marched
@@ -64,7 +64,7 @@ def variants(defaults: dict) -> dict[str, dict]:
         "panels x2/3": {"n_panels": int(round(d["n_panels"] * 2 / 3))},
         "panels x4/3": {"n_panels": int(round(d["n_panels"] * 4 / 3))},
         "step x1.5": {"azimuth_step": 1.5 * d["azimuth_step"]},
-        "step x0.5": {"azimuth_step": 0.5 * d["azimuth_step"]},
+        "step x0.75": {"azimuth_step": 0.75 * d["azimuth_step"]},
         "update interval 2": {"wake_update_interval": 2},
         "no far wake": {"far_wake": "none", "particle_max_age_revolutions": 8.0},
     }
@@ -120,9 +120,13 @@ def _print(row: dict) -> None:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("study", choices=["convergence", "collective"])
+    parser.add_argument("study", choices=["convergence", "collective", "tables"],
+                        help="tables: print the Markdown tables of docs/llfw.md from the two CSV files")
     parser.add_argument("--only", nargs="*", help="convergence: labels of the variants to run (default all)")
     args = parser.parse_args(argv)
+    if args.study == "tables":
+        print(tables())
+        return
     rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
     rows = []
     if args.study == "convergence":
@@ -142,6 +146,58 @@ def main(argv: list[str] | None = None) -> None:
                 _print(rows[-1])
         _write(rows, DATA / "llfw_collective.csv")
         plot_collective(rows, FIGURES / "llfw_collective.png")
+
+
+def _read(path: Path) -> list[dict]:
+    with path.open() as f:
+        return [{k: (v if k == "label" else float(v)) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def tables() -> str:
+    """Markdown: change from the default per variant (convergence), and llfw against BEM per collective."""
+    out = []
+    conv = DATA / "llfw_convergence.csv"
+    if conv.is_file():
+        rows = _read(conv)
+        keys = [f"inflow_{x:.1f}" for x in STATIONS]
+        out += ["| setting | " + " | ".join(f"{c:g} deg: thrust, power, inflow (%)" for c in COLLECTIVES) + " |",
+                "|---|" + "---|" * len(COLLECTIVES)]
+        labels = [r["label"] for r in rows if r["collective"] == COLLECTIVES[0] and r["label"] != "bem"]
+        for label in labels:
+            cells = []
+            for c in COLLECTIVES:
+                by = {r["label"]: r for r in rows if r["collective"] == c}
+                if label not in by or "default" not in by:
+                    cells.append("-")
+                    continue
+                a, b = by[label], by["default"]
+                if label == "default":
+                    cells.append(f"{a['thrust']:.2f} N, {a['power']:.1f} W, kappa {a['kappa']:.3f} "
+                                 f"({a['wall_time']:.0f} s)")
+                    continue
+                vi = np.array([a[k] for k in keys])
+                v0 = np.array([b[k] for k in keys])
+                dv = 100.0 * np.sqrt(np.mean((vi - v0) ** 2)) / np.sqrt(np.mean(v0 ** 2))
+                dt, dp = 100 * (a["thrust"] / b["thrust"] - 1), 100 * (a["power"] / b["power"] - 1)
+                cells.append(f"{dt:+.2f}, {dp:+.2f}, {dv:.2f} ({a['wall_time']:.0f} s)")
+            out.append(f"| {label} | " + " | ".join(cells) + " |")
+        out.append("")
+    coll = DATA / "llfw_collective.csv"
+    if coll.is_file():
+        rows = _read(coll)
+        out += ["| collective (deg) | BEM thrust (N) | llfw thrust (N) | difference (%) | BEM kappa | llfw kappa "
+                "| llfw root alpha (deg) | thin core: thrust (N), kappa, root alpha (deg) |",
+                "|---|---|---|---|---|---|---|---|"]
+        for c in sorted({r["collective"] for r in rows}):
+            by = {r["label"]: r for r in rows if r["collective"] == c}
+            b, d, t = by.get("bem"), by.get("default"), by.get("thin core")
+            if b is None or d is None:
+                continue
+            diff = 100 * (d["thrust"] / b["thrust"] - 1) if b["thrust"] > 1e-6 else float("nan")
+            thin = f"{t['thrust']:.2f}, {t['kappa']:.3f}, {t['root_alpha_deg']:.2f}" if t else "-"
+            out.append(f"| {c:g} | {b['thrust']:.2f} | {d['thrust']:.2f} | {diff:+.1f} | {b['kappa']:.3f} | "
+                       f"{d['kappa']:.3f} | {d['root_alpha_deg']:.2f} | {thin} |")
+    return "\n".join(out)
 
 
 def plot_collective(rows: list[dict], path: Path) -> None:

@@ -5,7 +5,10 @@ One step ``t_k -> t_k+1``:
 1. convect the wake (all lattice node rows, including the one leaving the
    blade, and the particles) with the local velocity, by Heun's
    predictor-corrector (second order; the corrector velocity is evaluated on
-   the predicted wake with the blades at ``t_k+1``) or explicit Euler;
+   the predicted wake with the blades at ``t_k+1``) or explicit Euler; or
+   take the geometry of this step from elsewhere: a twin's recorded step
+   (:class:`RecordedStep`) or the frozen periodic wake
+   (:class:`~rotorstab_llfw.frozen_wake.FrozenWakeGeometry`);
 2. stretch the particles, ``d alpha/dt = (alpha . grad) u`` (explicit Euler);
 3. emit a new node row at the blades' lifting lines, age the rows;
 4. turn ring rows older than the near-wake age into particles and drop

@@ -377,11 +377,13 @@ class LiftingLineFreeWake(AerodynamicFidelity):
 
         The wake geometry is the reference one (row 0 follows the blades); the
         circulation of every ring, of the converted row and of the particles of
-        blade ``b`` is scaled by one factor ``sum|Gamma_new| / sum|Gamma_ref|``
-        of that blade, iterated to consistency with the new bound circulation
-        (a contraction: the wake carries a fraction of the induced velocity).
-        One factor per blade rather than per panel: the inboard panels carry
-        little circulation and per-panel ratios there are ill-conditioned.
+        blade ``b`` is scaled by one factor ``x_b``, and ``x_b = sum|Gamma_new| /
+        sum|Gamma_ref|`` of that blade is solved by the secant method.  (A plain
+        fixed-point iteration diverges at low thrust: where the induced angle
+        is a large part of the pitch, 0.6 of it at 1 degree on the Sharpe rotor,
+        its gain is -0.6/0.4.)  One factor per blade rather than per panel: the
+        inboard panels carry little circulation and per-panel ratios there are
+        ill-conditioned.
         """
         sim = self.new_simulation(rotor, condition, static, dt, wake=ref.wake.copy(), bound_gamma=ref.bound_gamma)
         g_ref = ref.bound_gamma
@@ -390,21 +392,31 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         sec = sim.section
         sim.wake.nodes[:, 0] = sec.nodes_inertial
         nb = g_ref.shape[0]
-        # particles belong to blades in blocks of the conversion order: scale them by the mean factor
-        ratio = np.ones(nb)
-        for _ in range(50):
-            res = sim.solve(sec, None)
-            new_ratio = np.abs(res.gamma).sum(axis=1) / np.maximum(np.abs(g_ref).sum(axis=1), 1e-300)
-            sim.wake.gamma = w_ref.gamma * new_ratio[:, None, None]
-            sim.wake.gamma[:, 0] = res.gamma
-            sim.wake.gamma_converted = w_ref.gamma_converted * new_ratio[:, None]
-            sim.wake.particle_alpha = w_ref.particle_alpha * new_ratio.mean()
+        groups = int(w_ref.particle_tag.max()) // nb + 1 if w_ref.n_particles else 1
+        blade_of = w_ref.particle_tag // groups
+        norm = np.maximum(np.abs(g_ref).sum(axis=1), 1e-300)
+
+        def residual(x: np.ndarray):
+            sim.wake.gamma = w_ref.gamma * x[:, None, None]
+            sim.wake.gamma_converted = w_ref.gamma_converted * x[:, None]
+            sim.wake.particle_alpha = w_ref.particle_alpha * x[blade_of][:, None]
             if w_ref.far_wake is not None:  # momentum theory: gamma ~ sqrt(thrust) ~ sqrt(circulation)
-                sim.wake.far_wake = w_ref.far_wake.scaled(np.sqrt(new_ratio.mean()))
-            done = np.abs(new_ratio - ratio).max() < 1e-12
-            ratio = new_ratio
-            if done:
+                sim.wake.far_wake = w_ref.far_wake.scaled(np.sqrt(max(float(x.mean()), 0.0)))
+            res = sim.solve(sec, None)
+            return np.abs(res.gamma).sum(axis=1) / norm - x, res
+
+        x0 = np.ones(nb)
+        f0, res = residual(x0)
+        x1 = x0 + 0.5 * f0
+        for _ in range(50):
+            f1, res = residual(x1)
+            if np.abs(f1).max() < 1e-12:
                 break
+            df = f1 - f0
+            slope = np.where(np.abs(df) > 1e-14, df / np.where(x1 != x0, x1 - x0, 1.0), -1.0)
+            x0, f0 = x1, f1
+            x1 = np.clip(x1 - f1 / np.where(slope < -0.05, slope, -1.0), 0.05, 20.0)
+        sim.wake.gamma[:, 0] = res.gamma
         sim.bound_gamma = res.gamma.copy()
         return sim
 
