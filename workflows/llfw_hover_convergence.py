@@ -45,6 +45,8 @@ DATA = ROOT / "docs" / "data"
 FIGURES = ROOT / "docs" / "figures"
 COLLECTIVES = (3.0, 6.0, 12.0)
 SWEEP = tuple(float(c) for c in range(13))
+#: the variants run at 3 and 12 degree (all of them at 6)
+SHORT = ("default", "kept wake x2", "panels x2/3", "step x1.5", "no far wake")
 RPM = 1000.0
 #: radii (r/R) where the inflow of runs with different panels is compared (linear interpolation)
 STATIONS = np.array([0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])
@@ -121,11 +123,17 @@ def _print(row: dict) -> None:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=["convergence", "collective", "tables"],
-                        help="tables: print the Markdown tables of docs/llfw.md from the two CSV files")
-    parser.add_argument("--only", nargs="*", help="convergence: labels of the variants to run (default all)")
+                        help="tables: print the Markdown tables of docs/llfw.md from the CSV files and "
+                             "redraw the convergence figure")
+    parser.add_argument("--only", nargs="*", help="convergence: labels of the variants to run")
+    parser.add_argument("--all", action="store_true",
+                        help="convergence: every variant at every collective (default: all at 6 degree, the "
+                             "wake, panel and step changes at 3 and 12)")
     args = parser.parse_args(argv)
-    if args.study == "tables":
+    if args.study == "tables":  # and the figure again, from the CSV
         print(tables())
+        if (DATA / "llfw_convergence.csv").is_file():
+            plot(_read(DATA / "llfw_convergence.csv"), FIGURES / "llfw_convergence.png")
         return
     rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
     rows = []
@@ -133,7 +141,8 @@ def main(argv: list[str] | None = None) -> None:
         runs = variants(dict(get_registry().create("aerodynamics", "llfw", {}).options))
         for collective in COLLECTIVES:
             rows.append(_bem_row(rotor, collective))
-            for label in args.only or list(runs):
+            labels = args.only or (list(runs) if collective == 6.0 or args.all else SHORT)
+            for label in labels:
                 rows.append({"label": label, "collective": collective, **run(rotor, collective, runs[label])})
                 _print(rows[-1])
         _write(rows, DATA / "llfw_convergence.csv")
@@ -162,7 +171,7 @@ def tables() -> str:
         keys = [f"inflow_{x:.1f}" for x in STATIONS]
         out += ["| setting | " + " | ".join(f"{c:g} deg: thrust, power, inflow (%)" for c in COLLECTIVES) + " |",
                 "|---|" + "---|" * len(COLLECTIVES)]
-        labels = [r["label"] for r in rows if r["collective"] == COLLECTIVES[0] and r["label"] != "bem"]
+        labels = list(dict.fromkeys(r["label"] for r in rows if r["label"] != "bem"))
         for label in labels:
             cells = []
             for c in COLLECTIVES:
@@ -228,7 +237,7 @@ def plot(rows: list[dict], path: Path) -> None:
     """Change from the default per variant (thrust, power, inflow) and inflow against BEM."""
     fig, axes = plt.subplots(1, 1 + len(COLLECTIVES), figsize=(4.2 * (1 + len(COLLECTIVES)), 3.8))
     keys = [f"inflow_{x:.1f}" for x in STATIONS]
-    labels = [r["label"] for r in rows if r["collective"] == COLLECTIVES[0] and r["label"] not in ("bem", "default")]
+    labels = list(dict.fromkeys(r["label"] for r in rows if r["label"] not in ("bem", "default")))
     ax = axes[0]
     width = 0.8 / len(COLLECTIVES)
     for k, collective in enumerate(COLLECTIVES):
@@ -236,7 +245,7 @@ def plot(rows: list[dict], path: Path) -> None:
         if "default" not in by:
             continue
         base = by["default"]
-        change = [100.0 * (by[lb]["thrust"] / base["thrust"] - 1.0) for lb in labels if lb in by]
+        change = [100.0 * (by[lb]["thrust"] / base["thrust"] - 1.0) if lb in by else np.nan for lb in labels]
         ax.barh(np.arange(len(change)) + k * width, change, height=width, label=f"{collective:g} deg")
     ax.axvline(-1.0, color="0.5", lw=0.8, ls="--")
     ax.axvline(1.0, color="0.5", lw=0.8, ls="--")
