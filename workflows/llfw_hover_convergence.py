@@ -16,8 +16,15 @@ convection, no far-wake closure) at 3, 6 and 12 degree collective, and BEM with 
 ``docs/data/llfw_collective.csv`` and ``docs/figures/llfw_collective.png``
 (thrust against BEM, induced-power factor, root-panel angle of attack).
 
+``hover BEM_DIR LLFW_DIR``: the trimmed hover states of the two Sharpe studies
+(``rotorstab run workflows/sharpe_hover.yaml`` and ``..._llfw.yaml``) against
+collective: thrust, induced-power factor, root-panel angle of attack, and the
+spanwise inflow at 3, 6 and 12 degree side by side
+(``docs/figures/llfw_hover_vs_bem.png``, a Markdown table on stdout).
+
 Usage::
 
+    python workflows/llfw_hover_convergence.py hover results/sharpe_hover results/sharpe_hover_llfw
     python workflows/llfw_hover_convergence.py convergence   # about 20 min on 2 cores
     python workflows/llfw_hover_convergence.py collective    # about 15 min
     python workflows/llfw_hover_convergence.py convergence --only default "kept wake x2"
@@ -46,7 +53,9 @@ FIGURES = ROOT / "docs" / "figures"
 COLLECTIVES = (3.0, 6.0, 12.0)
 SWEEP = tuple(float(c) for c in range(13))
 #: the variants run at 3 and 12 degree (all of them at 6)
-SHORT = ("default", "kept wake x2", "panels x2/3", "step x1.5", "no far wake")
+SHORT = ("default", "kept wake x2")
+#: the variants run at 6 degree (``--all``: every variant at every collective)
+FULL = ("default", "kept wake x2", "panels x2/3", "panels x4/3", "step x1.5", "step x0.75")
 RPM = 1000.0
 #: radii (r/R) where the inflow of runs with different panels is compared (linear interpolation)
 STATIONS = np.array([0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])
@@ -122,14 +131,22 @@ def _print(row: dict) -> None:
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("study", choices=["convergence", "collective", "tables"],
+    parser.add_argument("study", choices=["convergence", "collective", "tables", "hover"],
                         help="tables: print the Markdown tables of docs/llfw.md from the CSV files and "
                              "redraw the convergence figure")
+    parser.add_argument("directories", nargs="*", type=Path, help="hover: the BEM and llfw output directories")
     parser.add_argument("--only", nargs="*", help="convergence: labels of the variants to run")
+    parser.add_argument("--collectives", nargs="*", type=float, default=list(COLLECTIVES),
+                        help="convergence: collectives to run (degree; rows of others already in the CSV are kept)")
     parser.add_argument("--all", action="store_true",
-                        help="convergence: every variant at every collective (default: all at 6 degree, the "
-                             "wake, panel and step changes at 3 and 12)")
+                        help="convergence: every variant at every collective (default: the wake, panel and step "
+                             "changes at 6 degree, the wake doubled at 3 and 12)")
     args = parser.parse_args(argv)
+    if args.study == "hover":
+        if len(args.directories) != 2:
+            parser.error("hover needs the BEM and the llfw output directory")
+        print(hover(*args.directories, FIGURES / "llfw_hover_vs_bem.png"))
+        return
     if args.study == "tables":  # and the figure again, from the CSV
         print(tables())
         if (DATA / "llfw_convergence.csv").is_file():
@@ -139,13 +156,16 @@ def main(argv: list[str] | None = None) -> None:
     rows = []
     if args.study == "convergence":
         runs = variants(dict(get_registry().create("aerodynamics", "llfw", {}).options))
-        for collective in COLLECTIVES:
+        path = DATA / "llfw_convergence.csv"
+        done = [r for r in _read(path) if r["collective"] not in args.collectives] if path.is_file() else []
+        for collective in args.collectives:
             rows.append(_bem_row(rotor, collective))
-            labels = args.only or (list(runs) if collective == 6.0 or args.all else SHORT)
+            labels = args.only or (list(runs) if args.all else FULL if collective == 6.0 else SHORT)
             for label in labels:
                 rows.append({"label": label, "collective": collective, **run(rotor, collective, runs[label])})
                 _print(rows[-1])
-        _write(rows, DATA / "llfw_convergence.csv")
+        rows = sorted(done + rows, key=lambda r: r["collective"])
+        _write(rows, path)
         plot(rows, FIGURES / "llfw_convergence.png")
     else:
         for collective in SWEEP:
@@ -155,6 +175,58 @@ def main(argv: list[str] | None = None) -> None:
                 _print(rows[-1])
         _write(rows, DATA / "llfw_collective.csv")
         plot_collective(rows, FIGURES / "llfw_collective.png")
+
+
+def hover(bem_dir: Path, llfw_dir: Path, path: Path) -> str:
+    """Trimmed hover states of the two studies against collective: Markdown table, and the figure at ``path``."""
+    import xarray as xr
+
+    rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
+    trims = {name: xr.open_dataset(Path(d) / "trim.nc") for name, d in (("BEM", bem_dir), ("llfw", llfw_dir))}
+    rows = {}
+    for name, ds in trims.items():
+        for c in ds.collective_pitch.values:
+            case = ds.sel(collective_pitch=c)
+            if str(case.case_status.values) != "ok":
+                continue
+            rows[(name, float(c))] = _figures(case, rotor)
+    lines = ["| collective (deg) | BEM thrust (N) | llfw thrust (N) | difference (%) | BEM kappa | llfw kappa | "
+             "BEM root alpha (deg) | llfw root alpha (deg) |", "|---|---|---|---|---|---|---|---|"]
+    for c in sorted({k[1] for k in rows}):
+        b, f = rows.get(("BEM", c)), rows.get(("llfw", c))
+        if b is None or f is None:
+            lines.append(f"| {c:g} | " + " | ".join(["-"] * 7) + " |")
+            continue
+        diff = 100 * (f["thrust"] / b["thrust"] - 1) if b["thrust"] > 0.5 else float("nan")
+        lines.append(f"| {c:g} | {b['thrust']:.2f} | {f['thrust']:.2f} | {diff:+.1f} | {b['kappa']:.3f} | "
+                     f"{f['kappa']:.3f} | {b['root_alpha_deg']:.2f} | {f['root_alpha_deg']:.2f} |")
+    fig, axes = plt.subplots(1, 3 + len(COLLECTIVES), figsize=(4.0 * (3 + len(COLLECTIVES)), 3.6))
+    for name, style in (("BEM", "k-"), ("llfw", "C0o-")):
+        cs = sorted(c for n, c in rows if n == name)
+        for ax, key in zip(axes[:3], ("thrust", "kappa", "root_alpha_deg"), strict=True):
+            ax.plot(cs, [rows[(name, c)][key] for c in cs], style, label=name, ms=4)
+    axes[1].axhspan(1.1, 1.25, color="0.9", zorder=0)
+    axes[1].set_ylim(0.9, 1.4)
+    for ax, label in zip(axes[:3], ("thrust (N)", "induced-power factor (1)", "root panel angle of attack (deg)"),
+                         strict=True):
+        ax.set_xlabel("collective pitch (deg)")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
+    for ax, c in zip(axes[3:], COLLECTIVES, strict=True):
+        for name, style in (("BEM", "k-"), ("llfw", "C0o-")):
+            ds = trims[name]
+            if float(c) in ds.collective_pitch.values:
+                case = ds.sel(collective_pitch=c)
+                ax.plot(case.station.values / rotor.radius, case.induced_velocity.values, style, label=name, ms=4)
+        ax.set_title(f"trimmed, {c:g} deg")
+        ax.set_xlabel("r/R")
+        ax.set_ylabel("induced velocity (m/s)")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return "\n".join(lines) + f"\n\nwrote {path}"
 
 
 def _read(path: Path) -> list[dict]:
