@@ -77,6 +77,21 @@ def _group(name: str) -> str:
         else "other"
 
 
+def _block_masks(ic: xr.DataArray) -> tuple[np.ndarray, np.ndarray] | None:
+    """Off-block and on-block masks of an (output, coordinate) matrix, blocks by coordinate name.
+
+    None without a collective/differential pair.
+    """
+    out_dim, in_dim = ic.dims
+    outs = [_group(str(s)) for s in ic[out_dim].values]
+    ins = [_group(str(s)) for s in ic[in_dim].values]
+    same = np.array([[o == i for i in ins] for o in outs])
+    valid = np.array([[o != "other" and i != "other" for i in ins] for o in outs])
+    if not (valid & ~same).any():
+        return None
+    return valid & ~same, valid & same
+
+
 def block_ratios(case: xr.Dataset) -> tuple[float, float] | None:
     """Off-block over on-block integral coherence (means) and RMS |H| (largest) of one identified case.
 
@@ -86,20 +101,17 @@ def block_ratios(case: xr.Dataset) -> tuple[float, float] | None:
     if "integral_coherence" not in case:
         return None
     ic = case["integral_coherence"]
-    out_dim, in_dim = ic.dims
-    outs = [_group(str(s)) for s in ic[out_dim].values]
-    ins = [_group(str(s)) for s in ic[in_dim].values]
-    same = np.array([[o == i for i in ins] for o in outs])
-    valid = np.array([[o != "other" and i != "other" for i in ins] for o in outs])
-    if not (valid & ~same).any():
+    masks = _block_masks(ic)
+    if masks is None:
         return None
+    off, on = masks
     m = np.asarray(ic.values, dtype=float)
-    ic_ratio = float(np.nanmean(m[valid & ~same]) / np.nanmean(m[valid & same]))
+    ic_ratio = float(np.nanmean(m[off]) / np.nanmean(m[on]))
     h_ratio = float("nan")
     if "H" in case:
-        h = case["H"].transpose(..., out_dim, in_dim)
+        h = case["H"].transpose(..., *ic.dims)
         rms = np.sqrt(np.nanmean(np.abs(np.asarray(h.values)) ** 2, axis=0))
-        h_ratio = float(np.nanmax(rms[valid & ~same]) / np.nanmax(rms[valid & same]))
+        h_ratio = float(np.nanmax(rms[off]) / np.nanmax(rms[on]))
     return ic_ratio, h_ratio
 
 
@@ -120,14 +132,10 @@ def block_diagonal_finding(identification: xr.Dataset | None,
     if ratios is None:
         return Finding(statement, None, "The study has no collective/differential pair of coordinates.")
     ic = case["integral_coherence"]
-    out_dim, in_dim = ic.dims
-    outs = [_group(str(s)) for s in ic[out_dim].values]
-    ins = [_group(str(s)) for s in ic[in_dim].values]
-    same = np.array([[o == i for i in ins] for o in outs])
-    valid = np.array([[o != "other" and i != "other" for i in ins] for o in outs])
+    off, on = _block_masks(ic)
     m = np.asarray(ic.values, dtype=float)
-    parts = [f"Integral coherence at {fg._case_text(case)}: mean off-block {np.nanmean(m[valid & ~same]):.3g} "
-             f"{fg._unit(ic)}, mean on-block {np.nanmean(m[valid & same]):.3g} {fg._unit(ic)}, ratio "
+    parts = [f"Integral coherence at {fg._case_text(case)}: mean off-block {np.nanmean(m[off]):.3g} "
+             f"{fg._unit(ic)}, mean on-block {np.nanmean(m[on]):.3g} {fg._unit(ic)}, ratio "
              f"{ratios[0]:.3g}"]
     if np.isfinite(ratios[1]):
         parts.append(f"largest RMS |H| off-block / on-block {ratios[1]:.3g}")

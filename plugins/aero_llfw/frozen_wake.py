@@ -42,7 +42,7 @@ def symmetric_wake(wake: WakeState, bound_gamma: np.ndarray) -> tuple[WakeState,
     out.nodes = np.stack([wake.nodes[0] @ r.T for r in turn])
     out.gamma = np.repeat(wake.gamma[:1], nb, axis=0)
     out.gamma_converted = np.repeat(wake.gamma_converted[:1], nb, axis=0)
-    n_groups = int(wake.particle_tag.max()) // nb + 1 if wake.n_particles else 1
+    n_groups = wake.particle_groups
     mine = wake.particle_tag < n_groups  # blade 0's particles
     out.particle_position = np.concatenate([wake.particle_position[mine] @ r.T for r in turn])
     out.particle_alpha = np.concatenate([wake.particle_alpha[mine] @ r.T for r in turn])

@@ -392,8 +392,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
         sec = sim.section
         sim.wake.nodes[:, 0] = sec.nodes_inertial
         nb = g_ref.shape[0]
-        groups = int(w_ref.particle_tag.max()) // nb + 1 if w_ref.n_particles else 1
-        blade_of = w_ref.particle_tag // groups
+        blade_of = w_ref.particle_tag // w_ref.particle_groups
         norm = np.maximum(np.abs(g_ref).sum(axis=1), 1e-300)
 
         def residual(x: np.ndarray):

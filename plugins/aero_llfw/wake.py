@@ -135,6 +135,11 @@ class WakeState:
     def n_particles(self) -> int:
         return self.particle_sigma.size
 
+    @property
+    def particle_groups(self) -> int:
+        """Panel groups per blade (``particle_tag // particle_groups`` is a particle's blade)."""
+        return int(self.particle_tag.max()) // self.nodes.shape[0] + 1 if self.n_particles else 1
+
     def rotated(self, angle: float) -> WakeState:
         """The wake turned by ``angle`` (rad) about the shaft axis ``+z`` (hover symmetry)."""
         c, s = np.cos(angle), np.sin(angle)
