@@ -4,9 +4,9 @@
 checkout, where ``git`` can no longer say which commit the code is.  The
 ``build_py`` command below writes ``rotorstab/_build_revision.json`` into the
 built package: the commit and dirty flag of the tree, the build time, and the
-hash of the package files as built (the rule of ``core/_sourcehash.py``,
+hash of the package files as built (the rule of ``core/rotorstab/_sourcehash.py``,
 loaded from the tree by path: nothing of rotorstab's dependencies is needed
-here).  :func:`rotorstab.provenance.source_revision` reads it when the code
+here).  :func:`rotorstab.engine.provenance.source_revision` reads it when the code
 does not run from a checkout.  An sdist carries the record of the tree it was
 made from, so that a wheel built from the sdist still knows the commit.
 Editable installs write nothing: they run from the checkout, where git
@@ -29,7 +29,8 @@ HERE = Path(__file__).resolve().parent
 
 
 def _sourcehash():
-    spec = importlib.util.spec_from_file_location("_rotorstab_sourcehash", HERE / "core" / "_sourcehash.py")
+    path = HERE / "core" / "rotorstab" / "_sourcehash.py"
+    spec = importlib.util.spec_from_file_location("_rotorstab_sourcehash", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -49,7 +50,7 @@ def revision() -> dict:
                 "git_dirty": bool(_git("status", "--porcelain", "--untracked-files=no"))}
     except Exception:  # no git, or an unpacked sdist: the record the sdist was made with, if any
         try:
-            data = json.loads((HERE / "core" / _sourcehash().BUILD_RECORD).read_text())
+            data = json.loads((HERE / "core" / "rotorstab" / _sourcehash().BUILD_RECORD).read_text())
             return {"git_commit": data.get("git_commit"), "git_dirty": data.get("git_dirty")}
         except (OSError, ValueError):
             return {"git_commit": None, "git_dirty": None}
@@ -75,11 +76,11 @@ class BuildPyWithRevision(build_py):
 
 
 class SdistWithRevision(sdist):
-    """``sdist``, with the revision record of the tree in the archive's ``core/``."""
+    """``sdist``, with the revision record of the tree in the archive's ``core/rotorstab/``."""
 
     def make_release_tree(self, base_dir: str, files: list[str]) -> None:
         super().make_release_tree(base_dir, files)
-        path = Path(base_dir) / "core" / _sourcehash().BUILD_RECORD
+        path = Path(base_dir) / "core" / "rotorstab" / _sourcehash().BUILD_RECORD
         path.unlink(missing_ok=True)  # make_release_tree hard-links tree files: never write through a link
         path.write_text(json.dumps({**revision(), "built": _now()}, indent=1) + "\n")
 

@@ -45,7 +45,7 @@ def main() -> int:
     sys.path.insert(0, str(site))
     os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(site), os.environ.get("PYTHONPATH")]))
     import rotorstab
-    from rotorstab import provenance
+    from rotorstab.engine import provenance
 
     shutil.copy(HERE.parent / "tests" / "workflows" / "toy_rotor.yaml", tmp / "rotor.yaml")
     duration = float(os.environ.get("BENCH_DURATION", "1.2"))

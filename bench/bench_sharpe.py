@@ -30,7 +30,7 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args()
     if args.cold:
-        for cache in ROOT.glob("plugins/*/__pycache__"):
+        for cache in ROOT.glob("plugins/*/*/__pycache__"):
             for f in list(cache.glob("*.nbi")) + list(cache.glob("*.nbc")):
                 f.unlink()
     out = Path(tempfile.mkdtemp(prefix="bench_sharpe_"))

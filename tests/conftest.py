@@ -39,7 +39,7 @@ def toy_plugins(tmp_path_factory: pytest.TempPathFactory) -> Path:
     import importlib
 
     importlib.invalidate_caches()
-    from rotorstab.registry import get_registry
+    from rotorstab.engine.registry import get_registry
 
     get_registry(refresh=True)
     yield target

@@ -44,7 +44,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
 from rotorstab import OperatingCondition, Rotor, SectionMotion  # noqa: E402
-from rotorstab.registry import get_registry  # noqa: E402
+from rotorstab.engine.registry import get_registry  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 ROTOR = ROOT / "workflows" / "rotors" / "sharpe.yaml"

@@ -1,6 +1,6 @@
 # Whole-chain verification (issue 5 b): the Sharpe rotor with the BEM plugin as a quasi-steady,
 # frozen-uniform-inflow model, so that a direct linearisation is the reference
-# (tests/test_chain_verification.py::test_engine_chain_matches_direct_linearisation).
+# (tests/chain/test_chain_verification.py::test_engine_chain_matches_direct_linearisation).
 name: chain_quasi_steady
 rotor: ../../workflows/rotors/sharpe.yaml
 condition:

@@ -1,0 +1,212 @@
+"""The ``rotorstab`` command line.
+
+Every bad input ends in one line ``rotorstab: error: FILE:LINE: KEY: what is
+wrong`` and exit status 2, never a traceback.  ``rotorstab run`` exits 1
+when some cases of the sweep failed (they are named in the summary) and 130
+when interrupted.  A fault of the machine (an output directory that cannot be
+written or is in use, an unreachable scheduler, a full disk) is one line too:
+exit 2 when the run could not start, 1 when it stopped midway.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from rotorstab.errors import EnvironmentFault, InputError, environment_fault
+
+__all__ = ["main"]
+
+
+def _error(message: str, status: int = 2) -> int:
+    print(f"rotorstab: error: {message}", file=sys.stderr)
+    return status
+
+
+def _warn(problems: list) -> None:
+    for problem in problems:
+        print(f"rotorstab: warning: {problem}", file=sys.stderr)
+
+
+def _warn_plugin_problems() -> None:
+    from rotorstab.engine.registry import get_registry
+
+    _warn(get_registry().problems)
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from rotorstab.engine.workflow import load_workflow
+
+    wf = load_workflow(args.file)
+    _warn_plugin_problems()
+    _warn(wf.warnings)
+    models = ", ".join(f"{role} {name}" for role, (name, _) in wf.models.items())
+    print(f"{args.file}: valid: {len(wf.cases)} case(s) of {wf.sweep_parameter}; rotor {wf.rotor.name} "
+          f"({wf.rotor_source}); {models}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from rotorstab.engine.study import failure_summary, run
+    from rotorstab.engine.workflow import load_workflow
+
+    wf = load_workflow(args.file)
+    _warn_plugin_problems()
+    _warn(wf.warnings)
+    try:
+        study = run(wf, out=args.out, workers=args.workers, scheduler=args.scheduler, explain=args.explain,
+                    progress=None if not args.no_progress else False, plots=False if args.no_plots else None)
+    except KeyboardInterrupt:
+        print("rotorstab: interrupted; finished steps are saved, run the same command again to resume",
+              file=sys.stderr)
+        return 130
+    rep = study.report
+    if args.explain:
+        for line in rep.explanations:
+            print(f"  {line}")
+    if rep.computed == 0 and not rep.failed:
+        print(f"nothing to recompute: all {rep.reused} steps of {len(rep.outcomes)} case(s) reused from "
+              f"{study.directory}")
+    else:
+        print(f"{rep.computed} step(s) computed, {rep.reused} reused, on {rep.executor}, in {rep.wall_time:.1f} s")
+    ok = len(rep.outcomes) - len(rep.failed)
+    print(f"{ok}/{len(rep.outcomes)} case(s) ok; results in {study.files['results']}")
+    if rep.failed:
+        print(f"{len(rep.failed)} case(s) failed (tracebacks in {study.directory / 'rotorstab.log'}):\n"
+              f"{failure_summary(rep.failed)}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _cmd_plugins(args: argparse.Namespace) -> int:
+    from rotorstab.engine.registry import get_registry
+
+    reg = get_registry()
+    infos = reg.all()
+    if args.json:
+        print(json.dumps({"plugins": [i.as_dict() for i in infos],
+                          "problems": [{"entry_point": p.entry_point, "message": p.message} for p in reg.problems]},
+                         indent=2))
+        return 0
+    print(f"{'role':14s} {'name':14s} {'version':10s} distribution")
+    for i in infos:
+        print(f"{i.role:14s} {i.name:14s} {i.version:10s} {i.distribution}")
+    for p in reg.problems:
+        print(f"problem: {p}", file=sys.stderr)
+    return 0
+
+
+def _cmd_provenance(args: argparse.Namespace) -> int:
+    from rotorstab.engine import provenance
+    from rotorstab.engine.results import open_dataset
+
+    path = Path(args.file)
+    if not path.is_file():
+        raise InputError(args.file, "", "file not found")
+    try:
+        ds = open_dataset(path)
+        doc = provenance.read(ds)
+    except (OSError, ValueError) as exc:
+        raise InputError(args.file, "", f"not a rotorstab netCDF file with provenance ({exc})") from None
+    if args.prov_json:
+        print(json.dumps(provenance.to_prov_json(doc), indent=2, default=str))
+    elif args.json:
+        print(json.dumps(doc, indent=2, default=str))
+    else:
+        print(provenance.format_text(doc))
+    return 0
+
+
+def _cmd_modes(args: argparse.Namespace) -> int:
+    import math
+
+    from rotorstab.engine.modes_command import modes
+    from rotorstab.errors import UsageError
+
+    # argparse takes "-1" and "nan" as numbers; without these checks they surfaced as "a bug" from numpy.
+    if args.speeds < 2:
+        raise UsageError("--speeds", f"must be a whole number >= 2 (the speeds from 0 to --max-rpm), got {args.speeds}")
+    if args.max_rpm is not None and not (math.isfinite(args.max_rpm) and args.max_rpm > 0):
+        raise UsageError("--max-rpm", f"must be a finite number > 0 (rpm), got {args.max_rpm}")
+    return modes(args)
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from rotorstab.post.report import run_from_args
+
+    return run_from_args(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="rotorstab", description="Rotor aeroelastic stability.")
+    from rotorstab import __version__
+
+    parser.add_argument("--version", action="version", version=f"rotorstab {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("run", help="run a workflow (a sweep of cases)")
+    p.add_argument("file", help="workflow YAML file")
+    p.add_argument("--out", help="output directory (default: the workflow's output.directory)")
+    p.add_argument("--workers", type=int, help="local worker processes (default: number of cores; 0: in-process)")
+    p.add_argument("--scheduler", help="address of an existing dask.distributed scheduler (tcp://host:port)")
+    p.add_argument("--explain", action="store_true", help="say why each recomputed step's key changed")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    p.set_defaults(func=_cmd_run)
+
+    p = sub.add_parser("validate", help="check a workflow file without running it")
+    p.add_argument("file")
+    p.set_defaults(func=_cmd_validate)
+
+    p = sub.add_parser("plugins", help="list the installed plugins")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=_cmd_plugins)
+
+    p = sub.add_parser("provenance", help="print how a result file was made")
+    p.add_argument("file")
+    p.add_argument("--json", action="store_true", help="the rotorstab provenance document as JSON")
+    p.add_argument("--prov-json", action="store_true", help="export W3C PROV-JSON")
+    p.set_defaults(func=_cmd_provenance)
+
+    p = sub.add_parser("modes", help="rotating natural frequencies and the Campbell diagram of a workflow's rotor")
+    p.add_argument("file", help="workflow YAML file (its rotor and structural solver are used)")
+    p.add_argument("--out", help="output directory (default: the workflow's output.directory)")
+    p.add_argument("--max-rpm", type=float, help="highest rotor speed (rpm; default the workflow's)")
+    p.add_argument("--speeds", type=int, default=51, help="number of rotor speeds from 0 (default 51)")
+    p.set_defaults(func=_cmd_modes)
+
+    p = sub.add_parser("report", help="regenerate the Sharpe validation report (docs/sharpe.md) from results")
+    from rotorstab.post.report import add_arguments
+
+    add_arguments(p)
+    p.set_defaults(func=_cmd_report)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``rotorstab`` command."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except InputError as exc:
+        return _error(str(exc))
+    except EnvironmentFault as exc:
+        return _error(str(exc), exc.status)
+    except KeyboardInterrupt:
+        return _error("interrupted", 130)
+    except Exception as exc:  # a bug, not bad input: one line here, the traceback on request
+        if os.environ.get("ROTORSTAB_DEBUG"):
+            raise
+        fault = environment_fault(exc, Path(os.sep))  # a full disk or a denied write is never a bug
+        if fault is not None:
+            return _error(fault, 1)
+        return _error(f"unexpected {type(exc).__name__}: {exc} (this is a bug in rotorstab or a plugin; "
+                      "set ROTORSTAB_DEBUG=1 for the traceback)", 3)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

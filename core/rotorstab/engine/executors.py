@@ -1,0 +1,258 @@
+"""Where the steps of a sweep run: in this process, on a local Dask cluster, or on an existing one.
+
+All three give the same small interface: ``submit(fn, *args) -> future`` and
+``completed()``, an iterator over finished futures to which new futures can
+be added while iterating (the sweep submits a case's next steps as the
+previous ones finish).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import collections
+import concurrent.futures
+import logging
+import os
+import socket
+import threading
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from rotorstab.errors import EnvironmentFault
+
+__all__ = ["Executor", "InProcessExecutor", "DaskExecutor", "make_executor", "probe_scheduler", "SINGLE_THREAD_ENV",
+           "SCHEDULER_TIMEOUT"]
+
+#: Seconds an existing scheduler has to answer before the run gives up (Dask's own default is 30 s).
+SCHEDULER_TIMEOUT = 5.0
+
+#: Environment of worker processes: one thread per BLAS / OpenMP / numba, so N workers use N cores.
+SINGLE_THREAD_ENV = {
+    "OMP_NUM_THREADS": "1",
+    "OPENBLAS_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "BLIS_NUM_THREADS": "1",
+    "VECLIB_MAXIMUM_THREADS": "1",
+    "NUMEXPR_NUM_THREADS": "1",
+    "NUMBA_NUM_THREADS": "1",
+}
+
+
+class Executor:
+    """Interface of the executors."""
+
+    description = "?"
+    n_workers = 1
+    #: whether the workers see this process's output directory (then they write the step files)
+    shared_filesystem = True
+
+    def submit(self, fn: Callable, *args: Any, **kwargs: Any) -> Any:
+        raise NotImplementedError
+
+    def add(self, future: Any) -> None:
+        raise NotImplementedError
+
+    def completed(self) -> Iterator[Any]:
+        raise NotImplementedError
+
+    def put(self, value: Any) -> Any:
+        """Make ``value`` (a dataset read from the cache) available to the steps: a handle ``submit`` accepts."""
+        return value
+
+    def cancel(self) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+class InProcessExecutor(Executor):
+    """Runs each step immediately in this process (``--workers 0``; debugging, small tests)."""
+
+    description = "in-process"
+
+    def __init__(self) -> None:
+        self._done: collections.deque = collections.deque()
+
+    def submit(self, fn: Callable, *args: Any, **kwargs: Any) -> concurrent.futures.Future:
+        future: concurrent.futures.Future = concurrent.futures.Future()
+        args = tuple(a.result() if isinstance(a, concurrent.futures.Future) else a for a in args)
+        try:
+            future.set_result(fn(*args, **kwargs))
+        except Exception as exc:
+            future.set_exception(exc)
+        return future
+
+    def add(self, future: Any) -> None:
+        self._done.append(future)
+
+    def completed(self) -> Iterator[Any]:
+        while self._done:
+            yield self._done.popleft()
+
+
+class DaskExecutor(Executor):
+    """A dask.distributed client on a new local cluster or an existing scheduler."""
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
+        import dask
+        from distributed import Client, LocalCluster
+
+        self._cluster = None
+        if scheduler:
+            probe_scheduler(scheduler)
+            # Not the default scheduler: xarray would then take distributed locks for every file we write.
+            try:
+                self.client = Client(scheduler, timeout=f"{SCHEDULER_TIMEOUT}s", set_as_default=False)
+            except Exception as exc:  # it answered the probe a moment ago: it went away since
+                raise EnvironmentFault(_unreachable(scheduler, exc)) from None
+            self.shared_filesystem = False  # an existing cluster may run elsewhere: the client writes
+            self.description = f"dask scheduler {scheduler}"
+        else:
+            n = workers or os.cpu_count() or 1
+            if n < 1:  # LocalCluster(n_workers=-1) waits for ever for workers that never start
+                raise ValueError(f"workers must be >= 1 for a local cluster, got {workers}")
+            # Workers get the single-thread environment before numpy is imported in them.  Every ready
+            # step goes to a worker at once (no scheduler-side queue): a worker finishing a step never
+            # waits for a round trip to get the next one.
+            with dask.config.set({"distributed.scheduler.worker-saturation": float("inf")}):
+                self._cluster = LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                    env=SINGLE_THREAD_ENV, silence_logs=logging.CRITICAL,  # failed cases: rotorstab reports them
+                    preload=["rotorstab.engine.dask_worker_setup"])
+            self.client = Client(self._cluster, set_as_default=False)
+            self.description = f"local dask cluster, {n} single-threaded worker processes"
+        self.n_workers = len(self.client.nthreads()) or (workers or 1)
+        from distributed import as_completed
+
+        self._ac = as_completed(loop=self.client.loop)
+
+    def submit(self, fn: Callable, *args: Any, **kwargs: Any) -> Any:
+        return self.client.submit(fn, *args, pure=False, **kwargs)
+
+    def put(self, value: Any) -> Any:
+        # Sent once to the cluster as data: inside a task the dataset would travel with the graph of every
+        # step that reads it (and dask warns "Sending large graph of size 11.00 MiB" on a partial rerun).
+        return self.client.scatter(value, hash=False)
+
+    def add(self, future: Any) -> None:
+        self._ac.add(future)
+
+    def completed(self) -> Iterator[Any]:
+        return iter(self._ac)
+
+    def cancel(self) -> None:
+        try:
+            self.client.cancel(list(self._ac.futures))
+        except Exception:
+            pass
+
+    def close(self) -> None:
+        self.cancel()  # after an interrupt, pending steps must not keep the workers busy
+        try:
+            self.client.close(timeout=5)
+        finally:
+            if self._cluster is not None:
+                self._cluster.close(timeout=5)
+
+
+def _unreachable(address: str, exc: BaseException | None, timeout: float = SCHEDULER_TIMEOUT) -> str:
+    """One line on why the scheduler at ``address`` cannot be used."""
+    why = "no answer" if exc is None else (f"{type(exc).__name__}: {exc}".strip().rstrip(":") or type(exc).__name__)
+    if len(why) > 160:
+        why = why[:157] + "..."
+    check = "check --scheduler (or execution.scheduler), e.g. tcp://HOST:8786"
+    if isinstance(exc, ValueError):
+        return f"{address} is not a scheduler address ({why}); {check}"
+    if exc is None or isinstance(exc, (TimeoutError, asyncio.TimeoutError)):
+        return (f"no dask scheduler answered at {address} within {timeout:g} s ({why}); {check}, and that the "
+                "scheduler is running")
+    if isinstance(exc, OSError):
+        return f"cannot reach a dask scheduler at {address} ({why}); {check}, and that the scheduler is running"
+    # Connected, then garbage: another kind of server listens there (often the dashboard, port 8787).
+    return f"the server at {address} does not answer as a dask scheduler ({why}); {check}"
+
+
+def _check_tcp(address: str, timeout: float) -> None:
+    """For a ``tcp://`` address, fail at once on an unknown host or a refused connection.
+
+    Dask retries a refused connection until its timeout (the scheduler may be
+    starting); a plain socket says at once that nothing listens there.
+    """
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    scheme, location = parse_address(address)
+    if scheme == "tcp":  # tls, inproc, ucx: left to Dask
+        host, port = parse_host_port(location)
+        socket.create_connection((host, port), timeout=timeout).close()
+
+
+def probe_scheduler(address: str, timeout: float | None = None) -> None:
+    """Check that a dask scheduler answers at ``address``, within about ``timeout`` seconds in all.
+
+    ``distributed.Client`` would wait 30 s for an unreachable address and then
+    raise a bare ``OSError``; a server that is not a scheduler (a dashboard, a
+    web server) can make it fail with anything.  This first opens a plain
+    socket (a refused connection or an unknown host fails at once, where Dask
+    would retry until its timeout), then asks for the identity of what
+    answers, on a private event loop in a daemon thread, so that neither a
+    running event loop (Jupyter) nor a stuck name lookup or connection can
+    hold the caller past the deadline.
+
+    Parameters
+    ----------
+    address : str
+        Scheduler address, e.g. ``tcp://10.0.0.5:8786``.
+    timeout : float, optional
+        Seconds (default :data:`SCHEDULER_TIMEOUT`).
+
+    Raises
+    ------
+    EnvironmentFault
+        Naming the address and what went wrong (exit 2).
+    """
+    timeout = SCHEDULER_TIMEOUT if timeout is None else timeout
+
+    async def identity() -> Any:
+        from distributed.comm import connect
+        from distributed.security import Security
+
+        comm = await connect(address, timeout=timeout, **Security().get_connection_args("client"))
+        try:
+            await comm.write({"op": "identity"})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    outcome: dict[str, Any] = {}
+
+    def ask() -> None:
+        try:
+            _check_tcp(address, timeout)
+            outcome["identity"] = asyncio.run(asyncio.wait_for(identity(), timeout))
+        except BaseException as exc:  # reported in the caller's thread
+            outcome["error"] = exc
+
+    thread = threading.Thread(target=ask, name="rotorstab-scheduler-probe", daemon=True)
+    thread.start()
+    thread.join(timeout + 1.0)
+    if "identity" not in outcome:
+        error = outcome.get("error")
+        if thread.is_alive() or isinstance(error, asyncio.TimeoutError) or (
+                isinstance(error, OSError) and "Timed out" in str(error)):
+            error = TimeoutError(f"no answer after {timeout:g} s")
+        raise EnvironmentFault(_unreachable(address, error, timeout))
+    kind = outcome["identity"].get("type") if isinstance(outcome["identity"], dict) else None
+    if kind != "Scheduler":
+        what = f"a dask {kind}" if isinstance(kind, str) else "something else"
+        raise EnvironmentFault(f"{address} is {what}, not a dask scheduler; give the scheduler's address "
+                               "(--scheduler or execution.scheduler, e.g. tcp://HOST:8786)")
+
+
+def make_executor(workers: int | None, scheduler: str | None) -> Executor:
+    """``workers == 0`` runs in-process; a scheduler address uses that cluster; otherwise a local one."""
+    if scheduler:
+        return DaskExecutor(scheduler=scheduler)
+    if workers == 0:
+        return InProcessExecutor()
+    return DaskExecutor(workers=workers)

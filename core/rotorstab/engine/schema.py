@@ -1,0 +1,218 @@
+"""JSON-Schema validation with messages a person can act on.
+
+Workflow files, rotor files and plugin options are all checked here, so
+every bad input gives the same kind of message: the file, the dotted key
+path, the line where the YAML parser knows it, and what is expected.
+"""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import math
+from collections.abc import Iterable
+from typing import Any
+
+import jsonschema
+from rotorstab.errors import InputError
+
+__all__ = ["apply_defaults", "validate", "key_path", "did_you_mean", "check_finite", "line_of"]
+
+_TYPE_NAMES = {
+    "number": "a number",
+    "integer": "an integer",
+    "string": "a string",
+    "object": "a mapping",
+    "array": "a list",
+    "boolean": "true or false",
+    "null": "null",
+}
+
+
+def apply_defaults(schema: dict[str, Any], data: dict[str, Any]) -> dict[str, Any]:
+    """Return ``data`` with the ``default`` of every absent property filled in (recursively)."""
+    out = copy.deepcopy(data)
+    for key, sub in schema.get("properties", {}).items():
+        if key not in out and "default" in sub:
+            out[key] = copy.deepcopy(sub["default"])
+        if isinstance(out.get(key), dict) and sub.get("type") == "object":
+            out[key] = apply_defaults(sub, out[key])
+    return out
+
+
+def key_path(parts: Iterable[Any]) -> str:
+    """``('models', 'aerodynamics', 'stations')`` -> ``'models.aerodynamics.stations'``; list indices as ``[i]``."""
+    out = ""
+    for p in parts:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out
+
+
+def did_you_mean(word: str, candidates: Iterable[str]) -> str:
+    """A ' (did you mean ...?)' suffix, or ''."""
+    close = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def _type_name(types: str | list[str]) -> str:
+    types = [types] if isinstance(types, str) else types
+    return " or ".join(_TYPE_NAMES.get(t, t) for t in types)
+
+
+def _describe(value: Any) -> str:
+    if isinstance(value, bool):
+        return f"{str(value).lower()} (a boolean)"
+    if isinstance(value, str):
+        return f"'{value}' (a string)"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    if value is None:
+        return "nothing (null)"
+    return f"{value!r} ({_type_name('integer' if isinstance(value, int) else 'number')})"
+
+
+def _message(error: jsonschema.ValidationError) -> tuple[list[Any], str]:
+    """(path, message) of one schema error."""
+    path = list(error.absolute_path)
+    schema, value, kind = error.schema, error.instance, error.validator
+    hint = f" ({schema['description']})" if isinstance(schema, dict) and "description" in schema else ""
+    if kind == "additionalProperties":
+        allowed = list(schema.get("properties", {}))
+        extra = [k for k in value if k not in allowed]
+        key = extra[0] if extra else "?"
+        known = ", ".join(allowed) or "none"
+        return path + [key], f"unknown key '{key}'{did_you_mean(key, allowed)}; allowed keys here: {known}"
+    if kind == "required":
+        missing = [k for k in error.validator_value if k not in value]
+        key = missing[0] if missing else "?"
+        sub = schema.get("properties", {}).get(key, {})
+        desc = f" ({sub['description']})" if "description" in sub else ""
+        return path + [key], f"missing required key '{key}'{desc}"
+    if kind == "type":
+        return path, f"expected {_type_name(error.validator_value)}{hint}, got {_describe(value)}"
+    if kind in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
+        op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}[kind]
+        return path, f"must be {op} {error.validator_value}{hint}, got {value!r}"
+    if kind == "enum":
+        options = ", ".join(repr(o) for o in error.validator_value)
+        sugg = did_you_mean(value, [str(o) for o in error.validator_value]) if isinstance(value, str) else ""
+        return path, f"expected one of {options}{sugg}, got {_describe(value)}"
+    if kind == "minItems":
+        if error.validator_value == 1:
+            return path, f"must not be empty{hint}"
+        return path, f"needs at least {error.validator_value} items{hint}, got {len(value)}"
+    if kind == "maxItems":
+        return path, f"takes at most {error.validator_value} items{hint}, got {len(value)}"
+    if kind in ("oneOf", "anyOf"):
+        # Report the alternative that went deepest: usually what the user meant.
+        if error.context:
+            best = max(error.context, key=lambda e: (len(e.absolute_path), -len(e.message)))
+            if len(best.absolute_path) > len(path) or isinstance(value, dict):
+                return _message(best)
+        alts = [_type_name(s.get("type", "value")) for s in error.validator_value if isinstance(s, dict)]
+        return path, f"expected {' or '.join(alts)}{hint}, got {_describe(value)}"
+    if kind == "const":
+        return path, f"must be {error.validator_value!r}, got {_describe(value)}"
+    if kind == "pattern":
+        return path, f"must match the pattern {error.validator_value!r}{hint}, got {value!r}"
+    return path, f"{error.message}{hint}"
+
+
+def validate(
+    data: Any,
+    schema: dict[str, Any],
+    file: str,
+    lines: dict[tuple, int] | None = None,
+    prefix: tuple = (),
+) -> None:
+    """Validate ``data`` against ``schema``; raise one :class:`InputError` for the first problem.
+
+    Parameters
+    ----------
+    data : object
+        The loaded YAML.
+    schema : dict
+        A JSON Schema (draft 2020-12).
+    file : str
+        File name for the message.
+    lines : dict, optional
+        Key path tuple -> 1-based line number (from :func:`rotorstab.engine.yamlio.load`).
+    prefix : tuple
+        Key path of ``data`` inside the file (for plugin options and inline blocks).
+    """
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(data), key=lambda e: (list(map(str, e.absolute_path)), e.validator))
+    if not errors:
+        return
+    error = jsonschema.exceptions.best_match(errors)
+    path, message = _message(error)
+    full = tuple(prefix) + tuple(path)
+    raise InputError(file, key_path(full), message, line_of(lines, full))
+
+
+def line_of(lines: dict[tuple, int] | None, path: tuple) -> int | None:
+    """Line of the deepest known prefix of ``path``."""
+    if not lines:
+        return None
+    path = tuple(path)
+    while path:
+        if path in lines:
+            return lines[path]
+        path = path[:-1]
+    return lines.get((), None)
+
+
+def _not_finite(value: Any) -> str | None:
+    """How a number that no computation can use reads in YAML, or None for anything else."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return None
+    try:
+        x = float(value)
+    except OverflowError:
+        return f"an integer of {value.bit_length()} bits, beyond the range of a floating-point number"
+    if math.isnan(x):
+        return ".nan (not a number)"
+    if math.isinf(x):
+        return f"{'-' if x < 0 else ''}.inf (infinite)"
+    return None
+
+
+def check_finite(data: Any, file: str, lines: dict[tuple, int] | None = None, prefix: tuple = ()) -> None:
+    """Reject NaN, infinity and integers beyond floating point anywhere in ``data``.
+
+    JSON Schema lets ``.nan`` through every bound (each comparison with NaN is
+    false) and ``.inf`` through every lower bound; a case computed from either
+    fails far from its cause, so they are caught here, with their key path.
+
+    Parameters
+    ----------
+    data : object
+        Loaded YAML (mappings, lists, scalars).
+    file : str
+        File name for the message.
+    lines : dict, optional
+        Key path -> line, from :func:`load`.
+    prefix : tuple
+        Key path of ``data`` inside the file.
+
+    Raises
+    ------
+    InputError
+        Naming the first non-finite number's key path and line.
+    """
+    seen: set[int] = set()  # aliases share objects: each is visited once
+    stack: list[tuple[tuple, Any]] = [(tuple(prefix), data)]
+    while stack:
+        path, value = stack.pop()
+        if isinstance(value, (dict, list)):
+            if id(value) in seen:
+                continue
+            seen.add(id(value))
+            items = value.items() if isinstance(value, dict) else enumerate(value)
+            stack.extend((path + (k,), v) for k, v in reversed(list(items)))
+            continue
+        bad = _not_finite(value)
+        if bad is not None:
+            raise InputError(file, key_path(path), f"must be a finite number, got {bad}", line_of(lines, path))

@@ -1,0 +1,309 @@
+"""A whole study: load the workflow, run the sweep, assemble the result files.
+
+``rotorstab.run("file.yaml")`` and ``rotorstab run file.yaml`` both end up in
+:func:`run`.  It writes into the output directory:
+
+``results.nc``          stability results, dims (sweep parameter, pole)
+``identification.nc``   H, coherence, RMA per case, along the sweep
+``structure.nc``        modal and multiblade structural models along the sweep
+``trim.nc``             the trimmed aeroelastic equilibria (loads, inflow, deformation) along the sweep
+``cases/<case>/<step>.nc``  every step result of every case (the cache)
+``rotorstab.log``       the log, with the traceback of every failed case
+``.rotorstab.engine.lock``     while a run is on: who runs it (:mod:`rotorstab.engine.lock`)
+
+Faults of the machine rather than of the input (the output directory cannot
+be created or written, is in use by another run, the disk fills up) end the
+run with one :class:`~rotorstab.errors.EnvironmentFault` naming the cause;
+the partial files of an interrupted write are removed, so nothing a later
+run would trust is left half-made.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import numbers
+import time
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from rotorstab.engine import provenance
+from rotorstab.engine.executors import make_executor
+from rotorstab.engine.lock import OutputLock
+from rotorstab.engine.progress import NullProgress, terminal_progress
+from rotorstab.engine.registry import get_registry
+from rotorstab.engine.results import dataset_hash, open_dataset, write_dataset
+from rotorstab.engine.sweep import CaseOutcome, SweepReport, plugin_records, run_sweep
+from rotorstab.engine.workflow import CONDITION_UNITS, Workflow, load_workflow
+from rotorstab.errors import EnvironmentFault, UsageError, environment_fault
+
+__all__ = ["Study", "run", "assemble"]
+
+log = logging.getLogger("rotorstab")
+
+
+@dataclass
+class Study:
+    """The outcome of :func:`run`.
+
+    Attributes
+    ----------
+    results : xarray.Dataset
+        Stability results (``results.nc``).
+    directory : Path
+        Output directory.
+    report : SweepReport
+        Per-case outcomes, computed/reused counts, wall time.
+    files : dict
+        Name -> path of the files written.
+    """
+
+    results: xr.Dataset
+    directory: Path
+    report: SweepReport
+    workflow: Workflow
+    files: dict[str, Path] = field(default_factory=dict)
+
+    @property
+    def failed(self) -> list[str]:
+        return [o.case.label for o in self.report.failed]
+
+    def open(self, name: str) -> xr.Dataset:
+        """Open one of the files written (``identification``, ``structure``, ...)."""
+        return open_dataset(self.files[name])
+
+
+class _LogFile(logging.FileHandler):
+    """The run's log file; a failed write (a full disk) is dropped, never printed as a logging traceback."""
+
+    def handleError(self, record: logging.LogRecord) -> None:  # noqa: N802 - logging's name
+        pass  # the fault that stops the run is reported on its own, in one line
+
+
+def _make_directory(directory: Path) -> None:
+    """Create the output directory, or say in one line why it cannot be (exit 2)."""
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except FileExistsError:
+        raise EnvironmentFault(f"the output directory {directory} exists and is not a directory; choose another "
+                               "one with --out") from None
+    except OSError as exc:
+        raise EnvironmentFault(f"cannot create the output directory {directory}: {exc.strerror or exc}; choose "
+                               "another one with --out") from None
+
+
+def _setup_log(directory: Path) -> logging.Handler:
+    try:
+        handler = _LogFile(directory / "rotorstab.log")
+    except OSError as exc:
+        raise EnvironmentFault(f"cannot write {directory / 'rotorstab.log'}: {exc.strerror or exc}; choose another "
+                               "output directory with --out") from None
+    handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+    log.addHandler(handler)
+    log.setLevel(logging.INFO)
+    return handler
+
+
+def _remove_partial(directory: Path) -> None:
+    """Remove the temporary files of writes that never finished (a full disk, ``kill -9``).
+
+    Every result is written to ``.<name>.<random>.tmp`` and renamed when
+    complete; under the directory's lock no other run is writing, so any such
+    file left is a partial one.
+    """
+    for path in [*directory.glob(".*.tmp"), *directory.glob("cases/*/.*.tmp")]:
+        with contextlib.suppress(OSError):
+            path.unlink()
+
+
+#: The assembled files, which must come from one run: after a failed write none of them is kept.
+_ASSEMBLED = ("results", "identification", "structure", "trim")
+
+
+def _sweep_coord(workflow: Workflow) -> tuple[str, np.ndarray, dict]:
+    name = workflow.sweep_parameter
+    unit = CONDITION_UNITS[name][0]
+    values = np.array([c.value for c in workflow.cases])
+    return name, values, {"units": unit, "long_name": name.replace("_", " ")}
+
+
+def _concat(datasets: list[xr.Dataset | None], workflow: Workflow) -> xr.Dataset:
+    """Concatenate case datasets along the sweep; failed cases become NaN."""
+    name, values, attrs = _sweep_coord(workflow)
+    present = [d for d in datasets if d is not None]
+    if not present:
+        return xr.Dataset(coords={name: (name, values, attrs)})
+    # A dimension without a coordinate (e.g. a fitted pole count that differs between cases) gets an index,
+    # so that cases of different sizes align by position and pad with NaN.
+    datasets = [None if d is None else
+                d.assign_coords({k: np.arange(n) for k, n in d.sizes.items() if k not in d.indexes})
+                for d in datasets]
+    template = next(d for d in datasets if d is not None)
+    filled = []
+    for d in datasets:
+        if d is None:
+            d = xr.full_like(template.drop_vars([v for v in template.data_vars
+                                                 if template[v].dtype.kind not in "fc"]), np.nan)
+        filled.append(d.drop_attrs(deep=False).drop_encoding())  # padded ints become floats
+    out = xr.concat(filled, dim=name, join="outer", coords="minimal", compat="override",
+                    combine_attrs="drop_conflicts")
+    out = out.assign_coords({name: (name, values, attrs)})
+    for var in out.data_vars:  # concat drops nothing, but keep attrs from the template
+        if var in template:
+            out[var].attrs = dict(template[var].attrs)
+    return out
+
+
+def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[str, Path]:
+    """Write results.nc, identification.nc, structure.nc and trim.nc from the case files."""
+    reg = get_registry()
+    plugins = plugin_records(workflow)
+    files: dict[str, Path] = {}
+    by_step: dict[str, list[xr.Dataset | None]] = {"stability": [], "identification": [], "structure": [],
+                                                   "trim": []}
+    for outcome in report.outcomes:
+        for step in by_step:
+            path = directory / "cases" / outcome.case.label / f"{step}.nc"
+            by_step[step].append(open_dataset(path) if outcome.status == "ok" else None)
+
+    stability_name, stability_opts = workflow.models["stability"]
+    stability = reg.create("stability", stability_name, stability_opts)
+    ok = [d for d in by_step["stability"] if d is not None]
+    tracked = iter(stability.track(ok)) if ok else iter(())
+    stab = [next(tracked) if d is not None else None for d in by_step["stability"]]
+
+    steps = [r for o in report.outcomes for r in o.records]
+    upstream = {f"{o.case.label}/{s}": dataset_hash(d)
+                for o, *ds in zip(report.outcomes, *by_step.values(), strict=True)
+                for s, d in zip(by_step, ds, strict=True) if d is not None}
+    name, values, _ = _sweep_coord(workflow)
+    status = np.array([o.status for o in report.outcomes])
+    errors = np.array([o.error for o in report.outcomes])
+
+    for kind, cases in (("results", stab), ("identification", by_step["identification"]),
+                        ("structure", by_step["structure"]), ("trim", by_step["trim"])):
+        ds = _concat(cases, workflow)
+        ds["case_status"] = ((name,), status, {"units": "1", "long_name": "case status (ok or failed)"})
+        ds["case_error"] = ((name,), errors, {"units": "1", "long_name": "error of a failed case"})
+        ds["case_traceback"] = ((name,), np.array([o.traceback for o in report.outcomes]),
+                                {"units": "1", "long_name": "traceback of a failed case"})
+        doc = provenance.document(workflow, kind=kind, steps=steps, plugins=plugins, upstream=upstream)
+        ds = provenance.attach(ds, doc, workflow.text, f"rotorstab {kind}: {workflow.name}")
+        files[kind] = write_dataset(ds, directory / f"{kind}.nc")
+    return files
+
+
+def run(workflow: str | Path | Workflow, *, out: str | Path | None = None, workers: int | None = None,
+        scheduler: str | None = None, explain: bool = False, progress: bool | None = False,
+        plots: bool | None = None) -> Study:
+    """Run a workflow and return the :class:`Study`.
+
+    Parameters
+    ----------
+    workflow : path or Workflow
+        The workflow file (or an already loaded one).
+    out : path, optional
+        Output directory (default: the workflow's ``output.directory``).
+    workers : int, optional
+        Local worker processes (0: in this process; default: the workflow's or the number of cores).
+    scheduler : str, optional
+        Address of an existing dask.distributed scheduler.
+    explain : bool
+        Record why each recomputed step's key changed (``report.explanations``).
+    progress : bool or None
+        Show the terminal progress bar (None: if stderr is a terminal).
+    plots : bool, optional
+        Write the PNG figures (default: the workflow's ``output.plots``).
+
+    Raises
+    ------
+    InputError
+        For a bad workflow or rotor file, or a bad ``workers`` (:class:`~rotorstab.errors.UsageError`).
+    EnvironmentFault
+        When the output directory cannot be written or is in use by another run, the scheduler does not
+        answer (``status`` 2: nothing ran), or the disk fills up during the run (``status`` 1: the steps
+        written so far are kept).
+
+    Warns
+    -----
+    UserWarning
+        For each of the workflow's ``warnings`` (e.g. more than ``MANY_CASES`` cases), when ``workflow`` is a path.
+    """
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, numbers.Integral)
+                                or workers < 0):
+        # A negative count reached LocalCluster, which then waits for ever for workers that never start.
+        raise UsageError("--workers", f"must be a whole number >= 0 (0 runs the steps in this process), got {workers}")
+    wf = workflow if isinstance(workflow, Workflow) else load_workflow(workflow)
+    if not isinstance(workflow, Workflow):
+        for warning in wf.warnings:  # the command line prints them itself
+            warnings.warn(warning, UserWarning, stacklevel=2)
+    directory = Path(out).resolve() if out is not None else wf.output_directory()
+    _make_directory(directory)
+    with OutputLock(directory):
+        _remove_partial(directory)
+        return _run_locked(wf, directory, workers, scheduler, explain, progress, plots)
+
+
+def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: str | None, explain: bool,
+                progress: bool | None, plots: bool | None) -> Study:
+    """:func:`run` once the output directory is locked."""
+    handler = _setup_log(directory)
+    t0 = time.perf_counter()
+    try:
+        for warning in wf.warnings:
+            log.warning(warning)
+        workers = workers if workers is not None else wf.execution.get("workers")
+        scheduler = scheduler or wf.execution.get("scheduler")
+        executor = make_executor(workers, scheduler)
+        bar = terminal_progress(len(wf.cases), progress) if progress is not False else NullProgress()
+        stopped = True
+        try:
+            log.info("run %s (sha256 %s) on %s", wf.path, wf.sha256[:12], executor.description)
+            report = run_sweep(wf, directory, executor, explain=explain, progress=bar)
+            stopped = False
+        finally:
+            bar.close()
+            executor.close()
+            if stopped:  # after the close: no worker is writing any more when the partial files go
+                _remove_partial(directory)
+        files = _assemble(wf, directory, report)
+        make_plots = wf.output.get("plots", True) if plots is None else plots
+        if make_plots:
+            try:
+                from rotorstab.post.figures import study_figures
+
+                files.update(study_figures(wf, directory, files))
+            except Exception:  # a figure must never lose the results
+                log.exception("figures failed")
+        results = open_dataset(files["results"])
+        log.info("finished in %.1f s: %d steps computed, %d reused, %d cases failed", time.perf_counter() - t0,
+                 report.computed, report.reused, len(report.failed))
+        return Study(results, directory, report, wf, files)
+    finally:
+        log.removeHandler(handler)
+        handler.close()
+
+
+def _assemble(wf: Workflow, directory: Path, report: SweepReport) -> dict[str, Path]:
+    """:func:`assemble`, or, when the disk fills or the directory turns read-only, none of its files."""
+    try:
+        return assemble(wf, directory, report)
+    except Exception as exc:
+        fault = environment_fault(exc, directory)
+        if fault is None:
+            raise
+        for kind in _ASSEMBLED:  # a mix of this run's files and an earlier run's would pass for one study
+            with contextlib.suppress(OSError):
+                (directory / f"{kind}.nc").unlink()
+        _remove_partial(directory)
+        log.error("writing the result files: %s", fault)
+        raise EnvironmentFault(f"{fault}; every step is saved, but the result files could not be written: fix "
+                               "that and run the same command again", 1) from exc
+
+
+def failure_summary(outcomes: list[CaseOutcome]) -> str:
+    """One line per failed case."""
+    return "\n".join(f"  {o.case.label}: step {o.failed_step}: {o.error}" for o in outcomes if o.status != "ok")

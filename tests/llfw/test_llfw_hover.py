@@ -1,0 +1,179 @@
+"""Hover verification of the llfw plugin on the Sharpe rotor (slow: free-wake marching).
+
+Rotor: 2 blades, R = 0.9615 m, hub 0.091 m, chord 0.0864 m, NACA 0012, untwisted,
+1000 rpm, collective 6 degree (paper Table 1; workflows/rotors/sharpe.yaml).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from rotorstab import OperatingCondition, Rotor, SectionMotion
+from rotorstab.engine.registry import get_registry
+from rotorstab_llfw.plugin import LiftingLineFreeWake
+
+pytestmark = pytest.mark.slow
+
+SHARPE = {"blades": 2, "hub_radius": 0.091, "blade_length": 0.8705, "chord": 0.0864, "airfoil": "naca0012"}
+OMEGA = 1000 * np.pi / 30
+RHO = 1.225
+#: the default wake (lattice 4 rev, far wake from 4 rev, cut 2 R below the disk; docs/llfw.md) at 12 panels
+#: and 15 degree steps (the defaults take 10 degree)
+HOVER = {"n_panels": 12, "azimuth_step": 15.0}
+
+
+@pytest.fixture(scope="module")
+def hover():
+    rotor = Rotor.from_dict(SHARPE)
+    cond = OperatingCondition(rotor_speed=OMEGA, collective_pitch=np.radians(6.0))
+    plugin = LiftingLineFreeWake(**HOVER)
+    n = HOVER["n_panels"]
+    ds = plugin.steady(rotor, cond, SectionMotion.zeros(2, n))
+    state = plugin._marched.values()[0]  # the marched wake of the undeformed blade
+    return plugin, rotor, cond, ds, state
+
+
+def _momentum(ds, rotor):
+    thrust = float(ds.thrust)
+    area = np.pi * rotor.radius**2
+    vh = np.sqrt(thrust / (2 * RHO * area))
+    ct = thrust / (RHO * area * (OMEGA * rotor.radius) ** 2)
+    sigma = rotor.blades * 0.0864 / (np.pi * rotor.radius)
+    return thrust, vh, ct, sigma
+
+
+def test_induced_power_factor_vs_momentum_theory(hover):
+    # Reference: momentum theory (Leishman 2006, eq. 2.15 and sec. 3.3.3): the ideal (uniform)
+    # inflow v_h = sqrt(T / (2 rho A)) needs the least induced power, T v_h, so kappa >= 1; measured
+    # hover rotors have kappa ~ 1.1-1.25 (tip loss, non-uniform inflow).  Checked: the lifting-line
+    # sum(dT v_i) / (T v_h) lies in [1.0, 1.25].  The lower end is the theory's bound, not the
+    # measured 1.1: with the half-chord vortex core the returning tip vortex induces less tip loss
+    # than the measured ones (docs/llfw.md gives kappa against collective).  (llfw 0.3.0, wake cut
+    # by age: up to 1.4.)
+    plugin, rotor, cond, ds, _ = hover
+    thrust, vh, ct, sigma = _momentum(ds, rotor)
+    dT = rotor.blades * ds.force.sel(component="z").values * plugin._geometry(rotor).width
+    kappa = float(np.sum(dT * ds.induced_velocity.values) / (thrust * vh))
+    assert 1.0 <= kappa <= 1.25
+    # blade-loading range of Sharpe's 6 degree point: C_T/sigma ~ 0.05 (simple BEM, Leishman eq. 3.63:
+    # C_T = sigma a/2 (theta/3 - lambda/2) with a ~ 5.7, lambda = sqrt(C_T/2) gives 0.047)
+    assert 0.040 < ct / sigma < 0.058
+
+
+def test_thrust_and_inflow_vs_bem(hover):
+    # Reference: the BEM plugin (independent method: annulus momentum + Prandtl tip loss) at the same
+    # condition.  Tolerance 5 % on thrust (issue 13: the two models of the same rotor and polar; the
+    # wake contraction and tip vortex are modelled by the free wake, assumed by BEM); the induced
+    # velocity distributions agree to 25 % of v_h in RMS over 0.3 < r/R < 0.9 (measured, llfw 0.4.0
+    # at 12 panels and 15 degree: 18 %; the free wake's inflow rises more steeply towards the tip).
+    plugin, rotor, cond, ds, _ = hover
+    try:
+        bem = get_registry().create("aerodynamics", "bem", {})
+    except Exception as exc:  # pragma: no cover - the BEM plugin is another package
+        pytest.skip(f"bem plugin unavailable: {exc}")
+    r_b = bem.stations(rotor)
+    ref = bem.steady(rotor, cond, SectionMotion.zeros(2, r_b.size))
+    assert float(ds.thrust) == pytest.approx(float(ref.thrust), rel=0.05)
+    _, vh, _, _ = _momentum(ds, rotor)
+    r = ds.station.values
+    sel = (r / rotor.radius > 0.3) & (r / rotor.radius < 0.9)
+    v_bem = np.interp(r[sel], r_b, ref.induced_velocity.values)
+    rms = np.sqrt(np.mean((ds.induced_velocity.values[sel] - v_bem) ** 2))
+    assert rms < 0.25 * vh
+
+
+def _tip_vortex(w):
+    """Tip-vortex position per node row of blade 0: the centroid of the outboard trailed vorticity.
+
+    Betz roll-up: the vorticity trailed outboard of the peak bound circulation rolls up into the tip
+    vortex, whose centre is its circulation-weighted centroid; with a fine tip discretisation the tip
+    node alone carries only part of it.
+    """
+    g = w.gamma[0]  # (rings, n)
+    j_peak = int(np.argmax(g[0]))
+    gp = np.pad(g, ((0, 0), (1, 1)))
+    trail = (gp[:, :-1] - gp[:, 1:])[:, j_peak + 1:]  # (rings, nodes outboard of the peak)
+    weight = np.clip(trail, 0.0, None)
+    weight = np.concatenate([weight, weight[-1:]])  # the last node row takes the last ring's weights
+    nodes = w.nodes[0, :, j_peak + 1:]
+    return (weight[..., None] * nodes).sum(axis=1) / weight.sum(axis=1)[:, None]
+
+
+def test_tip_vortex_vs_landgrebe(hover):
+    # Reference: Landgrebe's prescribed-wake relations (Landgrebe 1972; Leishman 2006, eq. 10.15-10.17):
+    # r/R = A + (1 - A) exp(-lambda psi_w), A = 0.78, lambda = 0.145 + 27 C_T;
+    # z/R = k1 psi_w for psi_w <= 2 pi / N, k1 2 pi/N + k2 (psi_w - 2 pi/N) beyond,
+    # k1 = -0.25 (C_T/sigma + 0.001 theta_tw), k2 = -(1 + 0.01 theta_tw) sqrt(C_T), theta_tw = 0 (deg).
+    # The tip vortex is the centroid of the outboard trailed vorticity (see _tip_vortex).
+    # Compared over the first revolution of wake age (beyond, free-wake hover wakes wander: Leishman
+    # 2006 sec. 10.7): RMS deviation <= 0.02 R axially and 0.03 R radially, at most 0.05 R axially and
+    # 0.06 R radially (the aperiodic free wake is sampled at one instant; near the passage under the
+    # next blade, psi_w ~ 180 degree, the outboard trailed vorticity is momentarily displaced); the
+    # scatter of the data Landgrebe fitted and the known under-contraction of coarse free wakes set
+    # these.  Measured (llfw 0.2.0): radial RMS 0.028 R, largest 0.051 R at one revolution of age.
+    plugin, rotor, cond, ds, state = hover
+    thrust, vh, ct, sigma = _momentum(ds, rotor)
+    w = state.wake
+    tip = _tip_vortex(w)
+    psi = OMEGA * w.row_age
+    sel = psi <= 2 * np.pi + 1e-9
+    r = np.hypot(tip[sel, 0], tip[sel, 1]) / rotor.radius
+    z = tip[sel, 2] / rotor.radius
+    lam = 0.145 + 27 * ct
+    r_l = 0.78 + 0.22 * np.exp(-lam * psi[sel])
+    k1, k2, b = -0.25 * ct / sigma, -np.sqrt(ct), 2 * np.pi / rotor.blades
+    z_l = np.where(psi[sel] <= b, k1 * psi[sel], k1 * b + k2 * (psi[sel] - b))
+    assert np.sqrt(np.mean((z - z_l) ** 2)) < 0.02 and np.abs(z - z_l).max() < 0.05
+    assert np.sqrt(np.mean((r - r_l) ** 2)) < 0.03 and np.abs(r - r_l).max() < 0.06
+    # and the tip vortex does contract and descend over the first revolution
+    assert r[-1] < 0.95 and z[-1] < -0.1
+
+
+def _steady(**opts):
+    rotor = Rotor.from_dict(SHARPE)
+    cond = OperatingCondition(rotor_speed=OMEGA, collective_pitch=np.radians(6.0))
+    plugin = LiftingLineFreeWake(**opts)
+    n = plugin.options["n_panels"]
+    return plugin.steady(rotor, cond, SectionMotion.zeros(2, n))
+
+
+def _thrust(**opts):
+    return float(_steady(**opts).thrust)
+
+
+def test_convergence_with_panel_count():
+    # Self-convergence (uniform panels, 15 degree steps): 4 -> 8 -> 16 panels (one particle per
+    # 2, 2 and 4 panels: particles a quarter of the radius wide), the thrust change shrinks and the
+    # finest pair agrees to 3 %.
+    t4, t8, t16 = (_thrust(n_panels=n, azimuth_step=15.0, panels_per_particle=p) for n, p in ((4, 1), (8, 2), (16, 4)))
+    assert abs(t16 - t8) < abs(t8 - t4)
+    assert abs(t16 - t8) < 0.03 * t16
+
+
+@pytest.mark.xfail(strict=True, reason="llfw 0.4.0 is not converged in the time step: 97.7, 100.1, 102.5 N at 30, "
+                   "15, 7.5 degree (8 panels, 6 degree); llfw 0.3.0 was (open work, issue 13)")
+def test_convergence_with_time_step():
+    # Self-convergence in the azimuth step (8 panels, 2 per particle): 30 -> 15 -> 7.5 degree, the
+    # change shrinks and the finest pair agrees to 3 %.
+    t30, t15, t75 = (_thrust(n_panels=8, panels_per_particle=2, azimuth_step=a) for a in (30.0, 15.0, 7.5))
+    assert abs(t75 - t15) < abs(t15 - t30)
+    assert abs(t75 - t15) < 0.03 * t75
+
+
+@pytest.mark.xfail(strict=True, reason="llfw 0.4.0 is not converged in the length of the free wake: doubling it "
+                   "moves the 6 degree thrust from 99.4 to 94.3 N (12 panels, 15 degree); open work, issue 13")
+def test_converged_in_the_kept_wake_length(hover):
+    # Self-convergence in the wake truncation (issue 13): doubling the kept wake (lattice 4 -> 8
+    # revolutions, free particles to 8, far-wake cut 2 R -> 4 R below the disk) changes thrust and
+    # power by less than 1.5 % and the inflow over 0.2 < r/R < 0.95 by less than 3 % of v_h in RMS.
+    # (The free wake's own revolution-to-revolution scatter is about 0.3 %; llfw 0.3.0, wake cut by
+    # age, moved the 6 degree thrust by 9 % from 4 to 8 revolutions.)
+    _, rotor, _, ds, _ = hover
+    long = _steady(**HOVER, near_wake_revolutions=8.0, free_wake_revolutions=8.0, far_wake_depth=4.0)
+    assert float(long.thrust) == pytest.approx(float(ds.thrust), rel=0.015)
+    assert float(long.power) == pytest.approx(float(ds.power), rel=0.015)
+    _, vh, _, _ = _momentum(ds, rotor)
+    r = ds.station.values / rotor.radius
+    sel = (r > 0.2) & (r < 0.95)
+    diff = long.induced_velocity.values[sel] - ds.induced_velocity.values[sel]
+    assert np.sqrt(np.mean(diff**2)) < 0.03 * vh

@@ -1,0 +1,179 @@
+"""The study figures (rotorstab.post.figures): drawn from a run, skipped gracefully without their data.
+
+Physics references: the critical-pole and lag-pole selectors are checked on synthetic results
+whose answer is known by construction; the figures themselves are checked as files (valid PNG,
+reasonable size), since their content is the data they plot.
+"""
+
+from __future__ import annotations
+
+import logging
+import shutil
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+import rotorstab
+import xarray as xr
+from rotorstab.engine.workflow import load_workflow
+from rotorstab.post import figures as fg
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def check_png(path: Path, min_bytes: int = 5_000, max_bytes: int = 1_500_000) -> tuple[int, int]:
+    """Assert ``path`` is a PNG of a sensible size; return (width, height) in pixels."""
+    data = Path(path).read_bytes()
+    assert data[:8] == PNG_MAGIC, f"{path} is not a PNG"
+    assert data[12:16] == b"IHDR"
+    width, height = struct.unpack(">II", data[16:24])
+    assert 300 <= width <= 3000 and 300 <= height <= 3000, (width, height)
+    assert min_bytes <= len(data) <= max_bytes, len(data)
+    return width, height
+
+
+def synthetic_results(lag_decay: np.ndarray, collectives: np.ndarray | None = None) -> xr.Dataset:
+    """A results dataset with known poles along a collective sweep.
+
+    Per case: an aerodynamic real pole (decay 50 1/s), flap1 (decay 20 1/s, 18 Hz) and lag1 at
+    25 Hz with the given decay rate, for the complete system and the collective/differential
+    subsystems (differential lag decay 0.1 1/s higher), and undamped structural poles.
+    """
+    lag_decay = np.asarray(lag_decay, float)
+    n = lag_decay.size
+    coll = np.arange(n, dtype=float) if collectives is None else np.asarray(collectives, float)
+    ds = xr.Dataset(coords={"collective_pitch": ("collective_pitch", coll, {"units": "degree",
+                                                                            "long_name": "collective pitch"})})
+
+    def add(prefix: str, dim: str, labels: list[str], decay: np.ndarray, freq: np.ndarray) -> None:
+        decay = np.broadcast_to(decay, (n, len(labels))).copy()
+        freq = np.broadcast_to(freq, (n, len(labels))).copy()
+        lam = np.abs(-decay + 2j * np.pi * freq)
+        ds[f"{prefix}eigenvalue_real"] = (("collective_pitch", dim), -decay, {"units": "1/s", "long_name": "re"})
+        ds[f"{prefix}frequency"] = (("collective_pitch", dim), freq, {"units": "Hz", "long_name": "f"})
+        ds[f"{prefix}decay_rate"] = (("collective_pitch", dim), decay, {"units": "1/s", "long_name": "s"})
+        ds[f"{prefix}damping_ratio"] = (("collective_pitch", dim), decay / lam, {"units": "1", "long_name": "z"})
+        ds[f"{prefix}mode_label"] = (("collective_pitch", dim), np.array([labels] * n), {"units": "1",
+                                                                                          "long_name": "l"})
+
+    col = np.stack([np.full(n, 50.0), np.full(n, 20.0), lag_decay], axis=1)
+    add("", "pole", ["aero1", "flap1_collective", "lag1_collective", "lag1_differential"],
+        np.column_stack([col, lag_decay + 0.1]), np.array([0.0, 18.0, 25.0, 24.9]))
+    add("collective_", "collective_pole", ["aero1", "flap1_collective", "lag1_collective"], col,
+        np.array([0.0, 18.0, 25.0]))
+    add("differential_", "differential_pole", ["aero1", "flap1_differential", "lag1_differential"],
+        np.stack([np.full(n, 50.0), np.full(n, 20.0), lag_decay + 0.1], axis=1), np.array([0.0, 18.0, 24.9]))
+    add("structural_", "structural_pole", ["flap1_collective", "lag1_collective"], np.zeros(2),
+        np.array([19.0, 25.5]))
+    ds["case_status"] = (("collective_pitch",), np.array(["ok"] * n), {"units": "1", "long_name": "status"})
+    return ds
+
+
+def test_critical_pole_is_least_damped_structural_pole():
+    # by construction the lag pole (decay 1.5 1/s) is the least damped non-aero pole; the aero pole
+    # (decay 50) and flap (20) are not
+    res = synthetic_results(np.array([1.0, 1.5, 2.0]))
+    case = fg.select_case(res, 1.2)  # closest case to 1.2 deg is 1 deg
+    assert float(case["collective_pitch"]) == 1.0
+    crit = fg.critical_pole(case)
+    assert crit["label"] == "lag1_collective"
+    assert crit["decay_rate"] == pytest.approx(1.5)
+    assert crit["frequency"] == pytest.approx(25.0)
+    assert fg.critical_pole(case, "differential")["decay_rate"] == pytest.approx(1.6)
+
+
+def test_lag_poles_follow_the_labels():
+    decay = np.array([0.5, 1.0, 3.0, 2.0])
+    series = fg.lag_poles(synthetic_results(decay))
+    assert sorted(k for k in series if k != "sweep") == ["lag1_collective", "lag1_differential"]
+    np.testing.assert_allclose(series["lag1_collective"]["decay_rate"], decay)
+    np.testing.assert_allclose(series["lag1_differential"]["decay_rate"], decay + 0.1)
+    # damping ratio = sigma / |lambda| with lambda = -sigma + 2 pi j 25 Hz (definition, paper Eq. 11)
+    np.testing.assert_allclose(series["lag1_collective"]["damping_ratio"],
+                               decay / np.abs(-decay + 2j * np.pi * 25.0))
+
+
+def test_failed_cases_are_left_out():
+    res = synthetic_results(np.array([1.0, 2.0, 3.0]))
+    res["case_status"] = (("collective_pitch",), np.array(["ok", "failed", "ok"]),
+                          {"units": "1", "long_name": "status"})
+    assert list(fg.ok_cases(res)["collective_pitch"].values) == [0.0, 2.0]
+    assert float(fg.select_case(res, 1.0)["collective_pitch"]) in (0.0, 2.0)
+
+
+def test_synthetic_pole_figures(tmp_path):
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    check_png(fg.pole_map_figure(res, tmp_path / "p.png"))
+    check_png(fg.root_locus_figure(res, tmp_path / "r.png"))
+    check_png(fg.lag_decay_figure({"bem": res, "llfw": res}, tmp_path / "l.png"))
+
+
+def test_missing_data_is_skipped_not_raised(tmp_path, caplog):
+    # an empty study directory: every figure lacks its data and is skipped with a warning
+    with caplog.at_level(logging.WARNING, logger="rotorstab"):
+        out = fg.study_figures(None, tmp_path, {})
+    assert out == {}
+    assert any("skipped" in r.message for r in caplog.records)
+
+
+@pytest.fixture(scope="module")
+def toy_study(tmp_path_factory):
+    from conftest import WORKFLOWS
+
+    d = tmp_path_factory.mktemp("toy_fig")
+    for name in ("toy.yaml", "toy_rotor.yaml"):
+        shutil.copy(WORKFLOWS / name, d / name)
+    return rotorstab.run(d / "toy.yaml", out=d / "out", workers=0, plots=True)
+
+
+def test_toy_study_writes_figures(toy_study):
+    figs = {k: v for k, v in toy_study.files.items() if k.startswith("fig")}
+    # the toy plugins have poles, coherence and root moments or not: whatever was drawn is a valid
+    # PNG in figures/, and the pole figures (results.nc always has the poles) are among them
+    assert "fig08_pole_map" in figs and "fig09_root_locus" in figs
+    for name, path in figs.items():
+        assert Path(path).parent == toy_study.directory / "figures"
+        assert Path(path).name == f"{name}.png"
+        check_png(path)
+
+
+def test_toy_study_figures_again_with_missing_files(toy_study, tmp_path):
+    # delete the assembled identification file: figures are rebuilt from the case files
+    d = tmp_path / "copy"
+    shutil.copytree(toy_study.directory, d, ignore=shutil.ignore_patterns("figures"))
+    (d / "identification.nc").unlink()
+    wf = load_workflow(toy_study.workflow.path)
+    out = fg.study_figures(wf, d, {"results": d / "results.nc", "trim": d / "trim.nc"})
+    assert set(out) >= {"fig08_pole_map"}
+    for path in out.values():
+        check_png(path)
+
+
+SHARPE = Path(__file__).resolve().parents[2] / "workflows" / "sharpe_hover.yaml"
+
+
+@pytest.fixture(scope="module")
+def sharpe_two_cases(tmp_path_factory):
+    """A 2-case BEM Sharpe study (5 and 6 deg) with short chirps."""
+    import yaml
+
+    data = yaml.safe_load(SHARPE.read_text())
+    data["rotor"] = str((SHARPE.parent / data["rotor"]).resolve())
+    data["sweep"] = {"parameter": "collective_pitch", "values": [5, 6]}
+    data["models"]["identifier"]["duration"] = 2.0
+    d = tmp_path_factory.mktemp("sharpe2")
+    (d / "sharpe2.yaml").write_text(yaml.safe_dump(data))
+    return rotorstab.run(d / "sharpe2.yaml", out=d / "out", workers=2, plots=True)
+
+
+@pytest.mark.slow
+def test_sharpe_two_cases_all_figures(sharpe_two_cases):
+    names = {f"fig{n:02d}_{s}" for n, s in [(2, "campbell"), (3, "root_moments"), (4, "induced_velocity"),
+                                              (5, "integral_coherence"), (6, "coherence"),
+                                              (7, "rma_validation"), (8, "pole_map"), (9, "root_locus"),
+                                              (10, "lag_decay")]}
+    figs = {k: v for k, v in sharpe_two_cases.files.items() if k.startswith("fig")}
+    assert set(figs) == names
+    for path in figs.values():
+        check_png(path, min_bytes=15_000)
