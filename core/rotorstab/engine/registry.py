@@ -119,16 +119,19 @@ class Registry:
             self.problems.append(PluginProblem(label, f"is not a valid hook module: {exc}"))
             return
         for role, hook_name in hookspecs.ROLE_HOOKS.items():
-            impl = getattr(module, hook_name, None)
-            if impl is None:
-                continue
-            try:
-                classes = impl() or []
-            except Exception as exc:
-                self.problems.append(PluginProblem(label, f"{hook_name}() raised {type(exc).__name__}: {exc}"))
-                continue
-            for cls in classes:
-                self._add(role, cls, label, distribution)
+            # This module's implementation only, as pluggy validated it against the spec: calling
+            # ``manager.hook.<name>()`` for all modules at once would let one broken package hide the others'
+            # plugins and would not say which package offered which class.
+            for impl in getattr(self.manager.hook, hook_name).get_hookimpls():
+                if impl.plugin_name != label:
+                    continue
+                try:
+                    classes = impl.function() or []
+                except Exception as exc:
+                    self.problems.append(PluginProblem(label, f"{hook_name}() raised {type(exc).__name__}: {exc}"))
+                    continue
+                for cls in classes:
+                    self._add(role, cls, label, distribution)
 
     def _add(self, role: str, cls: Any, label: str, distribution: str) -> None:
         base = ROLES[role]
