@@ -9,6 +9,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+from rotorstab import hookimpl
 from rotorstab.engine.registry import Registry, UnknownPluginError
 
 TOY_TESTS = Path(__file__).resolve().parents[1] / "third_party" / "rotorstab_toy" / "tests"
@@ -81,12 +82,25 @@ def test_unknown_name_lists_known():
 def test_not_a_plugin_class_is_reported():
     class Module:
         @staticmethod
+        @hookimpl
         def rotorstab_identifiers():
             return [dict]
 
     reg = Registry()
     reg.register_module(Module, "weird (weird-dist)")
     assert any("not a Identifier subclass" in str(p) for p in reg.problems)
+
+
+def test_a_hook_without_the_marker_is_reported():
+    class Module:
+        @staticmethod
+        def rotorstab_identifiers():
+            return [dict]
+
+    reg = Registry()
+    reg.register_module(Module, "unmarked (unmarked-dist)")
+    assert any("without the @rotorstab.hookimpl marker" in str(p) for p in reg.problems)
+    assert reg.names("identifier") == []
 
 
 def test_third_party_package_passes_the_conformance_kit():

@@ -122,9 +122,11 @@ class Registry:
             # This module's implementation only, as pluggy validated it against the spec: calling
             # ``manager.hook.<name>()`` for all modules at once would let one broken package hide the others'
             # plugins and would not say which package offered which class.
-            for impl in getattr(self.manager.hook, hook_name).get_hookimpls():
-                if impl.plugin_name != label:
-                    continue
+            impls = [i for i in getattr(self.manager.hook, hook_name).get_hookimpls() if i.plugin_name == label]
+            if not impls and callable(getattr(module, hook_name, None)):
+                self.problems.append(PluginProblem(
+                    label, f"defines {hook_name}() without the @rotorstab.hookimpl marker, so pluggy ignores it"))
+            for impl in impls:
                 try:
                     classes = impl.function() or []
                 except Exception as exc:
