@@ -152,6 +152,11 @@ class Registry:
             return
         self.plugins[role][name] = PluginInfo(role, name, str(cls.version), distribution, label, cls)
 
+    @property
+    def hook(self) -> Any:
+        """pluggy's hook caller over every registered plugin module (``registry.hook.<name>(...)``)."""
+        return self.manager.hook
+
     # -- lookup --------------------------------------------------------------
     def names(self, role: str) -> list[str]:
         return sorted(self.plugins[role])
