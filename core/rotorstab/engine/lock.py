@@ -1,7 +1,7 @@
 """One run at a time per output directory: a lock file naming its holder.
 
 Two runs on one output directory would compute every step twice and race to
-write the same files.  :class:`OutputLock` creates ``<directory>/.rotorstab.engine.lock``
+write the same files.  :class:`OutputLock` creates ``<directory>/.rotorstab.lock``
 exclusively (``O_CREAT | O_EXCL``, atomic on local file systems and NFS) and
 writes into it who holds it: pid, host, process start time, when, what
 command.  A second run refuses to start and names the holder.
@@ -32,7 +32,7 @@ from rotorstab.errors import EnvironmentFault
 
 __all__ = ["LOCK_NAME", "OutputLock", "process_start", "UNREADABLE_STALE_AFTER"]
 
-LOCK_NAME = ".rotorstab.engine.lock"
+LOCK_NAME = ".rotorstab.lock"
 #: Seconds after which a lock file that holds no readable record is taken to be left by a killed run.
 UNREADABLE_STALE_AFTER = 60.0
 

@@ -9,7 +9,7 @@
 ``trim.nc``             the trimmed aeroelastic equilibria (loads, inflow, deformation) along the sweep
 ``cases/<case>/<step>.nc``  every step result of every case (the cache)
 ``rotorstab.log``       the log, with the traceback of every failed case
-``.rotorstab.engine.lock``     while a run is on: who runs it (:mod:`rotorstab.engine.lock`)
+``.rotorstab.lock``     while a run is on: who runs it (:mod:`rotorstab.engine.lock`)
 
 Faults of the machine rather than of the input (the output directory cannot
 be created or written, is in use by another run, the disk fills up) end the
