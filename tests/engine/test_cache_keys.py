@@ -166,7 +166,7 @@ def test_every_key_holds_the_code_identity(toy_workflow):
     ctx = pipeline.CaseContext(wf.rotor, wf.cases[0], wf.models, wf.plugin_versions, wf.trim, wf.identification,
                                wf.seed)
     keys = {}
-    for spec in pipeline.step_specs({}, n_runs=2):
+    for spec in pipeline.step_specs({"response": 2}):
         parts = pipeline.key_parts(spec, ctx, {n: "k" for n in spec.needs})
         assert parts["rotorstab"] == provenance.engine_identity(), spec.name
         keys[spec.name] = parts

@@ -38,14 +38,21 @@ from rotorstab._sourcehash import BUILD_RECORD, tree_sha256
 from rotorstab.vector_width import vector_width
 
 __all__ = ["environment", "source_revision", "engine_identity", "revision_text", "now", "document", "attach", "read",
-           "to_prov_json", "format_text", "STEP_ROLES"]
-
-#: The plugin roles whose code computes each kind of step (the agents of its PROV activity).
-STEP_ROLES: dict[str, tuple[str, ...]] = {
-    "trim": ("aerodynamics", "structure"), "structure": ("structure",), "excitation": ("identifier",),
-    "response": ("aerodynamics",), "identification": ("identifier",), "stability": ("stability",)}
+           "to_prov_json", "format_text", "step_roles"]
 
 _LIBRARIES = ("numpy", "scipy", "xarray", "dask", "distributed", "numba", "netCDF4", "pluggy", "matplotlib")
+
+
+def step_roles(name: str) -> tuple[str, ...]:
+    """The plugin roles whose code computes a step result (``trim``, ``response_03``): the agents of its activity.
+
+    They are the step's ``roles`` in :data:`rotorstab.engine.steps.STEPS`;
+    none for a name that is no step.
+    """
+    from rotorstab.engine.steps import kind_of  # the table imports the engine's step code: only when needed
+
+    row = kind_of(name)
+    return row.roles if row is not None else ()
 
 
 def now() -> str:
@@ -344,7 +351,7 @@ def to_prov_json(doc: dict[str, Any]) -> dict[str, Any]:
       times and host), which ``used`` the workflow, the rotor and the step
       results it read, generated its step result (exactly one generation per
       entity) and ``wasAssociatedWith`` rotorstab and the plugins of its
-      roles (:data:`STEP_ROLES`, options on the association); the assembly
+      roles (:func:`step_roles`, options on the association); the assembly
       of an assembled file; and each reuse of a stored step result
       (``rotorstab:reuse-<id>``: when, host, process, user);
     * agents: rotorstab and each plugin as ``prov:SoftwareAgent``, identified
@@ -418,7 +425,7 @@ def to_prov_json(doc: dict[str, Any]) -> dict[str, Any]:
                      wall_time=s.get("wall_time"), note=s.get("note"))}
         relation("wasGeneratedBy", entity=eid, activity=act, time=s.get("finished"))
         relation("wasAssociatedWith", activity=act, agent=soft, attrs=_attrs(role="engine"))
-        for role in STEP_ROLES.get(str(s.get("step", "")).split("_")[0], ()):
+        for role in step_roles(str(s.get("step", ""))):
             if role in agents:
                 agent, options = agents[role]
                 relation("wasAssociatedWith", activity=act, agent=agent, attrs=_attrs(role=role, options=options))

@@ -1,6 +1,9 @@
 """The sweep runner: the cases of a study as independent chains of steps on an executor.
 
-Each case is a small dynamic graph (see :mod:`rotorstab.engine.pipeline`).  The
+Each case is a small dynamic graph, the steps of :data:`rotorstab.engine.steps.STEPS`
+(listed for a case by :func:`rotorstab.engine.pipeline.step_specs`): it grows
+when a step that others fan out from is done (the excitation decides the
+number of response runs).  The
 client (this process) keeps the cache: before submitting a step it looks
 for a stored result with the same key and reuses it; each finished step is
 written atomically as soon as it arrives, so a killed sweep resumes with only
@@ -17,12 +20,13 @@ import json
 import logging
 import time
 import traceback
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import xarray as xr
-from rotorstab.engine import pipeline, provenance
+from rotorstab.engine import pipeline, provenance, steps
 from rotorstab.engine.cache import StepCache, key_of, store_step
 from rotorstab.engine.executors import Executor
 from rotorstab.engine.interrupt import deferred_sigint
@@ -57,7 +61,8 @@ class CaseOutcome:
     failed_step: str = ""
     steps: dict[str, StepDone] = field(default_factory=dict)
     submitted: set = field(default_factory=set)
-    n_runs: int | None = None
+    #: fanned-out step -> its number of runs, once the step it fans out from is done
+    runs: dict[str, int] = field(default_factory=dict)
 
     @property
     def records(self) -> list[dict]:
@@ -108,12 +113,12 @@ class _Sweep:
         progressed = True
         while progressed and outcome.status == "pending":
             progressed = False
-            for spec in pipeline.step_specs(outcome.steps, outcome.n_runs):
+            for spec in pipeline.step_specs(outcome.runs):
                 if spec.name in outcome.submitted or not all(n in outcome.steps for n in spec.needs):
                     continue
                 outcome.submitted.add(spec.name)
                 progressed |= self._start(outcome, spec)
-            if outcome.status == "pending" and "stability" in outcome.steps:
+            if outcome.status == "pending" and pipeline.case_complete(outcome.steps, outcome.runs):
                 outcome.status = "ok"
                 for done in outcome.steps.values():  # results live in the files now
                     done.value = None
@@ -122,9 +127,7 @@ class _Sweep:
     def _start(self, outcome: CaseOutcome, spec: pipeline.StepSpec) -> bool:
         """Start one step; True if it completed at once (cache hit)."""
         case, ctx = outcome.case, self.contexts[outcome.case.label]
-        # The responses depend on the excitation's content, not on how it was designed: changing an
-        # identifier option that only the fit uses must not re-run the time marching.
-        upstream = {n: self._hash(outcome, n) if n == "excitation" and spec.run is not None else outcome.steps[n].key
+        upstream = {n: self._hash(outcome, n) if n in spec.content_inputs else outcome.steps[n].key
                     for n in spec.needs}
         parts = pipeline.key_parts(spec, ctx, upstream)
         key = key_of(parts)
@@ -132,21 +135,28 @@ class _Sweep:
         if record is not None:
             outcome.steps[spec.name] = StepDone(key, True, record, path=self.cache.path(case.label, spec.name))
             self.reused += 1
-            if spec.name == "excitation":
-                outcome.n_runs = self._load(outcome, "excitation").sizes["run"]
+            self._count_runs(outcome, spec, lambda: self._load(outcome, spec.name))
             return True
         if self.explain:
             why = "; ".join(self.cache.explain(case.label, spec.name, parts))
             self.explanations.append(f"{case.label} {spec.name}: recompute ({why})")
         args = [self._value(outcome, n) for n in spec.needs]
-        step = "response" if spec.run is not None else spec.name
         kwargs: dict[str, Any] = {"run": spec.run} if spec.run is not None else {}
         if self.executor.shared_filesystem:
             kwargs["store"] = self._store_request(outcome, spec, parts, key)
-        future = self.executor.submit(pipeline.run_step, step, ctx, *args, **kwargs)
+        future = self.executor.submit(pipeline.run_step, spec.step, ctx, *args, **kwargs)
         self.futures[future] = (outcome, spec, parts, key)
         self.executor.add(future)
         return False
+
+    @staticmethod
+    def _count_runs(outcome: CaseOutcome, spec: pipeline.StepSpec, result: Callable[[], xr.Dataset]) -> None:
+        """Learn the number of runs of the steps that fan out from a finished step (``result`` read only then)."""
+        fanned = steps.fanned_from(spec.step)
+        if fanned:
+            ds = result()
+            for row in fanned:
+                outcome.runs[row.name] = row.runs_in(ds)
 
     def _value(self, outcome: CaseOutcome, name: str) -> Any:
         done = outcome.steps[name]
@@ -201,8 +211,7 @@ class _Sweep:
                                             hash=ds.attrs["rotorstab_hash"])
         self.computed += 1
         log.info("%s: %s done in %.2f s", case.label, spec.name, record.get("wall_time", 0.0))
-        if spec.name == "excitation":
-            outcome.n_runs = ds.sizes["run"]
+        self._count_runs(outcome, spec, lambda: ds)
         self.schedule(outcome)
 
     def _hash(self, outcome: CaseOutcome, name: str) -> str:
