@@ -20,7 +20,6 @@ from rotorstab.roles import (
     StructuralSolver,
 )
 from rotorstab.rotor import Rotor, SpanwiseTable
-from rotorstab.vector_width import use_full_vector_width
 
 __all__ = [
     "__version__",
@@ -54,7 +53,3 @@ def open_results(path):
     from rotorstab.engine.results import open_dataset
 
     return open_dataset(path)
-
-
-# Before any plugin compiles a numba kernel: plugins import rotorstab first.
-use_full_vector_width()

@@ -5,10 +5,13 @@ otherwise (early AVX-512 parts lowered their clock on 512-bit code).  The
 Biot-Savart kernels of the lifting-line plugin are arithmetic-bound and run
 1.4-1.7 times faster with 512-bit vectors (``python bench/bench_biot_savart.py``
 with ``ROTORSTAB_VECTOR_WIDTH=256`` and without).  Numba fixes its code
-generation target once per process, when it first compiles, so this runs
-when ``rotorstab`` is imported, which every plugin does before it defines a
-kernel.  The setting goes into the environment too, so worker processes
-started later inherit it.
+generation target once per process, when it first compiles, so a package
+that compiles numba kernels calls :func:`use_full_vector_width` in its
+``__init__.py``, before any of its modules defines a kernel (the built-in
+``rotorstab_bem`` and ``rotorstab_llfw`` do), and so does the set-up of a
+local Dask worker.  Importing ``rotorstab`` itself changes nothing.  The
+setting goes into the environment, so worker processes started later
+inherit it.
 
 Nothing changes when the user has set ``NUMBA_CPU_NAME`` or
 ``NUMBA_CPU_FEATURES``, or sets ``ROTORSTAB_VECTOR_WIDTH=256``.

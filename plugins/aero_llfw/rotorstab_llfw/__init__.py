@@ -8,6 +8,6 @@ from rotorstab.vector_width import use_full_vector_width
 
 __version__ = "0.3.0"
 
-# The Biot-Savart kernels are arithmetic-bound: 512-bit vectors where the CPU has them, also when
-# rotorstab_llfw.biot_savart is imported on its own (rotorstab's import does the same for plugins).
+# The Biot-Savart kernels are arithmetic-bound: 512-bit vectors where the CPU has them, set before any module of
+# the package defines a kernel (numba fixes its code generation target at the first compilation of the process).
 use_full_vector_width()
