@@ -479,9 +479,24 @@ def test_unreadable_polar_file_is_an_input_error(capsys, tmp_path):
     assert f"{tmp_path / 'rotors' / 'toy_rotor.yaml'}:6: airfoil: cannot read the polar " in msg
 
 
+def _docs_test():
+    """tests/docs/test_docs.py as a module, also when this file runs without it (its folder is then not on the path)."""
+    import importlib.util
+    import sys
+
+    if "test_docs" not in sys.modules:
+        path = Path(__file__).resolve().parents[1] / "docs" / "test_docs.py"
+        spec = importlib.util.spec_from_file_location("test_docs", path)
+        module = importlib.util.module_from_spec(spec)
+        sys.modules["test_docs"] = module
+        spec.loader.exec_module(module)
+    return sys.modules["test_docs"]
+
+
 def test_catalogue_entries_of_issue_12_are_current(capsys, tmp_path, monkeypatch):
     """The new entries of the catalogue in docs/workflow.md, re-made from its annotated example."""
-    from test_docs import DOCS, SHARPE, file_blocks
+    docs_test = _docs_test()
+    DOCS, SHARPE, file_blocks = docs_test.DOCS, docs_test.SHARPE, docs_test.file_blocks
 
     text = (DOCS / "workflow.md").read_text()
     example = file_blocks(DOCS / "workflow.md")["sharpe_study.yaml"]

@@ -19,7 +19,7 @@ from typing import Any
 
 from rotorstab.airfoil import load_polar, resolve_airfoil
 from rotorstab.engine import yamlio
-from rotorstab.engine.registry import Registry, get_registry
+from rotorstab.engine.registry import Registry, get_registry, plugin_options
 from rotorstab.engine.schema import apply_defaults, check_finite, did_you_mean, line_of, validate
 from rotorstab.errors import InputError
 from rotorstab.kinematics import OperatingCondition
@@ -372,7 +372,7 @@ def load_workflow(path: str | Path, registry: Registry | None = None, overrides:
         validate(spec, info.cls.options_schema, file, lines, ("models", role))
         if "seed" in info.cls.options_schema.get("properties", {}) and "seed" not in spec:
             spec["seed"] = int(data["execution"].get("seed", 0))  # one seed for every random number of a study
-        models[role] = (name, apply_defaults(info.cls.options_schema, spec))
+        models[role] = (name, plugin_options(info.cls, spec))  # complete: the plugin and the keys see the same
         versions[role] = info.version
 
     # The structural block of the rotor belongs to the structural solver.
