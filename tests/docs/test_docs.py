@@ -164,6 +164,9 @@ def test_workflow_doc_lists_every_schema_key():
     core = text[start:stop]
     for sec in _CORE_SECTIONS:
         _check_table(_section(core, f"### `{sec}`"), WORKFLOW_SCHEMA["properties"][sec], f"section {sec}")
+    # Every section with keys of its own has a table (``models`` holds the plugins: their own tables).
+    with_keys = {key for key, spec in WORKFLOW_SCHEMA["properties"].items() if "properties" in spec}
+    assert with_keys - {"models"} == set(_CORE_SECTIONS), f"sections without a table: {with_keys - set(_CORE_SECTIONS)}"
     # Every top-level key is in the table of sections.
     sections = _section(text, "## The sections")
     for key in WORKFLOW_SCHEMA["properties"]:
@@ -179,6 +182,12 @@ def test_workflow_doc_lists_every_builtin_plugin_option():
     for info in infos:
         _check_table(_section(tables, _plugin_heading(info)), info.cls.options_schema,
                      f"plugin {info.role}/{info.name}")
+        # The tables list the top-level options; the defaults applied inside a mapping option would not be shown.
+        nested = [k for k, spec in info.cls.options_schema.get("properties", {}).items() if "properties" in spec]
+        assert not nested, f"{info.role}/{info.name}: options {nested} have options of their own: extend _table"
+    # No table of a plugin that is gone (or renamed, or whose version or class moved).
+    headings = set(re.findall(r"^### .*$", tables, re.M))
+    assert headings == {_plugin_heading(i) for i in infos}, "run: python tests/docs/test_docs.py --write"
 
 
 def test_workflow_doc_examples_validate(tmp_path, capsys):
