@@ -10,7 +10,7 @@ from __future__ import annotations
 import copy
 import difflib
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import jsonschema
@@ -73,51 +73,81 @@ def _describe(value: Any) -> str:
     return f"{value!r} ({_type_name('integer' if isinstance(value, int) else 'number')})"
 
 
+def _hint(schema: Any) -> str:
+    """`` (description)`` of the schema an error is about, or ''."""
+    return f" ({schema['description']})" if isinstance(schema, dict) and "description" in schema else ""
+
+
+def _unknown_key(error: jsonschema.ValidationError, path: list[Any]) -> tuple[list[Any], str]:
+    allowed = list(error.schema.get("properties", {}))
+    extra = [k for k in error.instance if k not in allowed]
+    key = extra[0] if extra else "?"
+    known = ", ".join(allowed) or "none"
+    return path + [key], f"unknown key '{key}'{did_you_mean(key, allowed)}; allowed keys here: {known}"
+
+
+def _missing_key(error: jsonschema.ValidationError, path: list[Any]) -> tuple[list[Any], str]:
+    missing = [k for k in error.validator_value if k not in error.instance]
+    key = missing[0] if missing else "?"
+    sub = error.schema.get("properties", {}).get(key, {})
+    desc = f" ({sub['description']})" if "description" in sub else ""
+    return path + [key], f"missing required key '{key}'{desc}"
+
+
+def _bound(error: jsonschema.ValidationError, path: list[Any]) -> tuple[list[Any], str]:
+    op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}[error.validator]
+    return path, f"must be {op} {error.validator_value}{_hint(error.schema)}, got {error.instance!r}"
+
+
+def _enum(error: jsonschema.ValidationError, path: list[Any]) -> tuple[list[Any], str]:
+    value = error.instance
+    options = ", ".join(repr(o) for o in error.validator_value)
+    sugg = did_you_mean(value, [str(o) for o in error.validator_value]) if isinstance(value, str) else ""
+    return path, f"expected one of {options}{sugg}, got {_describe(value)}"
+
+
+def _min_items(error: jsonschema.ValidationError, path: list[Any]) -> tuple[list[Any], str]:
+    if error.validator_value == 1:
+        return path, f"must not be empty{_hint(error.schema)}"
+    return path, f"needs at least {error.validator_value} items{_hint(error.schema)}, got {len(error.instance)}"
+
+
+def _alternatives(error: jsonschema.ValidationError, path: list[Any]) -> tuple[list[Any], str]:
+    # Report the alternative that went deepest: usually what the user meant.
+    value = error.instance
+    if error.context:
+        best = max(error.context, key=lambda e: (len(e.absolute_path), -len(e.message)))
+        if len(best.absolute_path) > len(path) or isinstance(value, dict):
+            return _message(best)
+    alts = [_type_name(s.get("type", "value")) for s in error.validator_value if isinstance(s, dict)]
+    return path, f"expected {' or '.join(alts)}{_hint(error.schema)}, got {_describe(value)}"
+
+
+#: The message of each kind of schema error (JSON Schema keyword) that has one of its own.
+_MESSAGES: dict[str, Callable[[jsonschema.ValidationError, list[Any]], tuple[list[Any], str]]] = {
+    "additionalProperties": _unknown_key,
+    "required": _missing_key,
+    "type": lambda e, path: (path, f"expected {_type_name(e.validator_value)}{_hint(e.schema)}, "
+                                   f"got {_describe(e.instance)}"),
+    **dict.fromkeys(("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"), _bound),
+    "enum": _enum,
+    "minItems": _min_items,
+    "maxItems": lambda e, path: (path, f"takes at most {e.validator_value} items{_hint(e.schema)}, "
+                                       f"got {len(e.instance)}"),
+    **dict.fromkeys(("oneOf", "anyOf"), _alternatives),
+    "const": lambda e, path: (path, f"must be {e.validator_value!r}, got {_describe(e.instance)}"),
+    "pattern": lambda e, path: (path, f"must match the pattern {e.validator_value!r}{_hint(e.schema)}, "
+                                      f"got {e.instance!r}"),
+}
+
+
 def _message(error: jsonschema.ValidationError) -> tuple[list[Any], str]:
     """(path, message) of one schema error."""
     path = list(error.absolute_path)
-    schema, value, kind = error.schema, error.instance, error.validator
-    hint = f" ({schema['description']})" if isinstance(schema, dict) and "description" in schema else ""
-    if kind == "additionalProperties":
-        allowed = list(schema.get("properties", {}))
-        extra = [k for k in value if k not in allowed]
-        key = extra[0] if extra else "?"
-        known = ", ".join(allowed) or "none"
-        return path + [key], f"unknown key '{key}'{did_you_mean(key, allowed)}; allowed keys here: {known}"
-    if kind == "required":
-        missing = [k for k in error.validator_value if k not in value]
-        key = missing[0] if missing else "?"
-        sub = schema.get("properties", {}).get(key, {})
-        desc = f" ({sub['description']})" if "description" in sub else ""
-        return path + [key], f"missing required key '{key}'{desc}"
-    if kind == "type":
-        return path, f"expected {_type_name(error.validator_value)}{hint}, got {_describe(value)}"
-    if kind in ("minimum", "exclusiveMinimum", "maximum", "exclusiveMaximum"):
-        op = {"minimum": ">=", "exclusiveMinimum": ">", "maximum": "<=", "exclusiveMaximum": "<"}[kind]
-        return path, f"must be {op} {error.validator_value}{hint}, got {value!r}"
-    if kind == "enum":
-        options = ", ".join(repr(o) for o in error.validator_value)
-        sugg = did_you_mean(value, [str(o) for o in error.validator_value]) if isinstance(value, str) else ""
-        return path, f"expected one of {options}{sugg}, got {_describe(value)}"
-    if kind == "minItems":
-        if error.validator_value == 1:
-            return path, f"must not be empty{hint}"
-        return path, f"needs at least {error.validator_value} items{hint}, got {len(value)}"
-    if kind == "maxItems":
-        return path, f"takes at most {error.validator_value} items{hint}, got {len(value)}"
-    if kind in ("oneOf", "anyOf"):
-        # Report the alternative that went deepest: usually what the user meant.
-        if error.context:
-            best = max(error.context, key=lambda e: (len(e.absolute_path), -len(e.message)))
-            if len(best.absolute_path) > len(path) or isinstance(value, dict):
-                return _message(best)
-        alts = [_type_name(s.get("type", "value")) for s in error.validator_value if isinstance(s, dict)]
-        return path, f"expected {' or '.join(alts)}{hint}, got {_describe(value)}"
-    if kind == "const":
-        return path, f"must be {error.validator_value!r}, got {_describe(value)}"
-    if kind == "pattern":
-        return path, f"must match the pattern {error.validator_value!r}{hint}, got {value!r}"
-    return path, f"{error.message}{hint}"
+    handler = _MESSAGES.get(error.validator)
+    if handler is None:
+        return path, f"{error.message}{_hint(error.schema)}"
+    return handler(error, path)
 
 
 def validate(

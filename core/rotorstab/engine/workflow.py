@@ -324,6 +324,62 @@ def load_rotor(spec: str | dict, file: str, lines: dict, base: Path) -> tuple[Ro
     return rotor, _RotorSource(source, rfile, rlines, rprefix)
 
 
+def _models(data: dict, registry: Registry, file: str,
+            lines: dict) -> tuple[dict[str, tuple[str, dict]], dict[str, str]]:
+    """``role -> (plugin name, options)`` and ``role -> plugin version``: names, then options by the plugin's schema.
+
+    The options are complete (:func:`~rotorstab.engine.registry.plugin_options`):
+    what the plugin is made with and what enters the cache keys are the same.
+    A plugin with a ``seed`` option not given gets the study's seed.
+    """
+    models: dict[str, tuple[str, dict]] = {}
+    versions: dict[str, str] = {}
+    for role in ROLES:
+        spec = dict(data["models"][role])
+        name = spec.pop("plugin")
+        known = registry.names(role)
+        if name not in known:
+            msg = f"unknown {role} plugin '{name}'{did_you_mean(name, known)}; known: {', '.join(known) or 'none'}"
+            problems = [str(p) for p in registry.problems]
+            if problems:
+                msg += "; plugins that failed to load: " + "; ".join(problems)
+            raise InputError(file, f"models.{role}.plugin", msg, line_of(lines, ("models", role, "plugin")))
+        info = registry.info(role, name)
+        validate(spec, info.cls.options_schema, file, lines, ("models", role))
+        if "seed" in info.cls.options_schema.get("properties", {}) and "seed" not in spec:
+            spec["seed"] = int(data["execution"].get("seed", 0))  # one seed for every random number of a study
+        models[role] = (name, plugin_options(info.cls, spec))
+        versions[role] = info.version
+    return models, versions
+
+
+def _cases(data: dict, condition: OperatingCondition, file: str, lines: dict) -> tuple[list[Case], list[str]]:
+    """The cases of the sweep (one case without a sweep) and the warnings about them."""
+    warnings: list[str] = []
+    if "sweep" not in data:
+        value = float(data["condition"].get("collective_pitch", 0.0))
+        return [Case(0, case_label("collective_pitch", value), "collective_pitch", value, condition)], warnings
+    sweep = data["sweep"]
+    parameter = sweep["parameter"]
+    values = _sweep_values(sweep, file, lines)
+    _check_parameter_range(parameter, sweep, values, file, lines)
+    if len(set(values)) != len(values):
+        if "values" in sweep:
+            raise InputError(file, "sweep.values", "values repeat; each case must be distinct",
+                             line_of(lines, ("sweep", "values")))
+        raise InputError(file, "sweep.step", "too small: start + k step repeats values once rounded to 12 "
+                         "decimals; use a larger step", line_of(lines, ("sweep", "step")))
+    if len(values) > MANY_CASES:
+        key = "sweep.values" if "values" in sweep else "sweep.step"
+        line = line_of(lines, tuple(key.split(".")))
+        warnings.append(f"{file}:{line}: {key}: {len(values)} cases, more than {MANY_CASES}: each case is a "
+                        "whole trim, identification and stability chain; is that the sweep you meant?")
+    factor = CONDITION_UNITS[parameter][1]
+    cases = [Case(i, case_label(parameter, v), parameter, v, condition.with_(**{parameter: v * factor}))
+             for i, v in enumerate(values)]
+    return cases, warnings
+
+
 def load_workflow(path: str | Path, registry: Registry | None = None, overrides: dict | None = None) -> Workflow:
     """Load, validate and expand a workflow file.
 
@@ -355,56 +411,14 @@ def load_workflow(path: str | Path, registry: Registry | None = None, overrides:
 
     rotor, source = load_rotor(data["rotor"], file, lines, base)
 
-    # Models: plugin names, then options against each plugin's own schema.
-    models: dict[str, tuple[str, dict]] = {}
-    versions: dict[str, str] = {}
-    for role in ROLES:
-        spec = dict(data["models"][role])
-        name = spec.pop("plugin")
-        known = registry.names(role)
-        if name not in known:
-            msg = f"unknown {role} plugin '{name}'{did_you_mean(name, known)}; known: {', '.join(known) or 'none'}"
-            problems = [str(p) for p in registry.problems]
-            if problems:
-                msg += "; plugins that failed to load: " + "; ".join(problems)
-            raise InputError(file, f"models.{role}.plugin", msg, line_of(lines, ("models", role, "plugin")))
-        info = registry.info(role, name)
-        validate(spec, info.cls.options_schema, file, lines, ("models", role))
-        if "seed" in info.cls.options_schema.get("properties", {}) and "seed" not in spec:
-            spec["seed"] = int(data["execution"].get("seed", 0))  # one seed for every random number of a study
-        models[role] = (name, plugin_options(info.cls, spec))  # complete: the plugin and the keys see the same
-        versions[role] = info.version
+    models, versions = _models(data, registry, file, lines)
 
     # The structural block of the rotor belongs to the structural solver.
     struct_cls = registry.info("structure", models["structure"][0]).cls
     validate(rotor.structure, struct_cls.rotor_schema, source.file, source.lines, source.prefix + ("structure",))
 
-    condition_data = data["condition"]
-    condition = _condition(condition_data)
-    cases: list[Case]
-    warnings: list[str] = []
-    if "sweep" in data:
-        sweep = data["sweep"]
-        parameter = sweep["parameter"]
-        values = _sweep_values(sweep, file, lines)
-        _check_parameter_range(parameter, sweep, values, file, lines)
-        if len(set(values)) != len(values):
-            if "values" in sweep:
-                raise InputError(file, "sweep.values", "values repeat; each case must be distinct",
-                                 line_of(lines, ("sweep", "values")))
-            raise InputError(file, "sweep.step", "too small: start + k step repeats values once rounded to 12 "
-                             "decimals; use a larger step", line_of(lines, ("sweep", "step")))
-        if len(values) > MANY_CASES:
-            key = "sweep.values" if "values" in sweep else "sweep.step"
-            line = line_of(lines, tuple(key.split(".")))
-            warnings.append(f"{file}:{line}: {key}: {len(values)} cases, more than {MANY_CASES}: each case is a "
-                            "whole trim, identification and stability chain; is that the sweep you meant?")
-        factor = CONDITION_UNITS[parameter][1]
-        cases = [Case(i, case_label(parameter, v), parameter, v, condition.with_(**{parameter: v * factor}))
-                 for i, v in enumerate(values)]
-    else:
-        value = float(condition_data.get("collective_pitch", 0.0))
-        cases = [Case(0, case_label("collective_pitch", value), "collective_pitch", value, condition)]
+    condition = _condition(data["condition"])
+    cases, warnings = _cases(data, condition, file, lines)
 
     modes = data["identification"].get("modes")
     if modes is not None and len(set(modes)) != len(modes):
