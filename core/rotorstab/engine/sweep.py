@@ -1,17 +1,17 @@
 """The sweep runner: the cases of a study as independent chains of steps on an executor.
 
 Each case is a small dynamic graph, the steps of :data:`rotorstab.engine.steps.STEPS`
-(listed for a case by :func:`rotorstab.engine.pipeline.step_specs`): it grows
-when a step that others fan out from is done (the excitation decides the
-number of response runs).  The
-client (this process) keeps the cache: before submitting a step it looks
-for a stored result with the same key and reuses it; each finished step is
-written atomically as soon as it arrives, so a killed sweep resumes with only
-the missing work.  A step that raises fails its case (error and traceback
-recorded and logged); the other cases go on.  A fault of the output
-directory (disk full, no permission to write there) is no fault of the case:
-every other case would fail the same way, so the sweep stops with an
-:class:`~rotorstab.errors.EnvironmentFault`, keeping every step written so far.
+as :func:`rotorstab.engine.pipeline.step_specs` lists them for the case: it
+grows when a step that others fan out from is done (the excitation decides
+the number of response runs).  The client (this process) keeps the cache:
+before submitting a step it looks for a stored result with the same key and
+reuses it; each finished step is written atomically as soon as it arrives,
+so a killed sweep resumes with only the missing work.  A step that raises
+fails its case (error and traceback recorded and logged); the other cases
+go on.  A fault of the output directory (disk full, no permission to write
+there) is no fault of the case: every other case would fail the same way,
+so the sweep stops with an :class:`~rotorstab.errors.EnvironmentFault`,
+keeping every step written so far.
 """
 
 from __future__ import annotations
