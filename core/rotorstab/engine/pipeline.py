@@ -123,9 +123,15 @@ def step_specs(runs: Mapping[str, int] | None = None) -> list[StepSpec]:
 
 
 def case_complete(done: Collection[str], runs: Mapping[str, int] | None = None) -> bool:
-    """Whether every step of a case is done: every row of the table is listed, and every listed step is in ``done``."""
-    specs = step_specs(runs)
-    return {s.step for s in specs} == {row.name for row in steps.STEPS} and all(s.name in done for s in specs)
+    """Whether every step of a case is done.
+
+    The number of runs of every fanned-out step must be known (then every
+    step of the case is listed) and every step listed must be in ``done``.
+    """
+    runs = runs or {}
+    if any(row.fan_out is not None and row.name not in runs for row in steps.STEPS):
+        return False
+    return all(s.name in done for s in step_specs(runs))
 
 
 def key_parts(spec: StepSpec, ctx: CaseContext, upstream_keys: dict[str, str]) -> dict[str, Any]:
