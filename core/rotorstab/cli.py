@@ -134,12 +134,6 @@ def _cmd_modes(args: argparse.Namespace) -> int:
     return modes(args)
 
 
-def _cmd_report(args: argparse.Namespace) -> int:
-    from rotorstab.post.report import run_from_args
-
-    return run_from_args(args)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotorstab", description="Rotor aeroelastic stability.")
     from rotorstab import __version__
@@ -178,11 +172,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speeds", type=int, default=51, help="number of rotor speeds from 0 (default 51)")
     p.set_defaults(func=_cmd_modes)
 
-    p = sub.add_parser("report", help="regenerate the Sharpe validation report (docs/sharpe.md) from results")
-    from rotorstab.post.report import add_arguments
-
-    add_arguments(p)
-    p.set_defaults(func=_cmd_report)
     return parser
 
 

@@ -9,7 +9,8 @@ that module implements any of these hooks with :data:`hookimpl`::
     def rotorstab_aerodynamic_fidelities():
         return [MyAero]
 
-Each hook returns a list of plugin classes of its role (see :mod:`rotorstab.roles`).
+The role hooks return a list of plugin classes of their role (see :mod:`rotorstab.roles`);
+:func:`rotorstab_figures` lets a plugin package add figures to a study's set (:mod:`rotorstab.post.figures`).
 """
 
 from __future__ import annotations
@@ -49,3 +50,28 @@ def rotorstab_identifiers() -> list[type]:
 @hookspec
 def rotorstab_stability_methods() -> list[type]:
     """Return :class:`~rotorstab.roles.StabilityMethod` subclasses."""
+
+
+@hookspec
+def rotorstab_figures(study: dict, case: float | None) -> dict:
+    """Offer figures of a study: ``{name: factory}``, each factory a callable without arguments returning a
+    :class:`matplotlib.figure.Figure`.
+
+    Called by :func:`rotorstab.post.figures.figure_jobs` on every registered plugin module with
+
+    Parameters
+    ----------
+    study : dict
+        The study's datasets by file name (``results``, ``identification``, ``structure``, ``trim``,
+        ``modes``; None for a file the study lacks), as :func:`rotorstab.engine.study.load_study` opens them.
+    case : float or None
+        The sweep value of the case a single-case figure shows (None: the middle of the sweep, see
+        :func:`rotorstab.post.poles.select_case`).
+
+    Returns
+    -------
+    dict
+        Figure name (the PNG's stem) -> factory.  The hook itself should only look at what the datasets
+        hold and return factories; the drawing happens when the core calls a factory, and a factory that
+        raises (e.g. :class:`LookupError` for data the study lacks) costs only its own figure.
+    """

@@ -8,16 +8,14 @@ into the output directory, and prints the frequencies at the top speed.
 from __future__ import annotations
 
 import argparse
-import time
 from pathlib import Path
 
 import numpy as np
-from rotorstab.engine import provenance
-from rotorstab.engine.registry import get_registry
+from rotorstab.engine.modes import compute_modes
 from rotorstab.engine.results import write_dataset
-from rotorstab.engine.sweep import plugin_records
 from rotorstab.engine.workflow import load_workflow
-from rotorstab.post.campbell import campbell, default_rotor_speeds, plot_campbell
+from rotorstab.post.campbell import default_rotor_speeds
+from rotorstab.post.plots import campbell_plot, save_figure
 
 __all__ = ["modes"]
 
@@ -25,20 +23,13 @@ __all__ = ["modes"]
 def modes(args: argparse.Namespace) -> int:
     """Run the ``modes`` subcommand (see :func:`rotorstab.cli.build_parser`)."""
     wf = load_workflow(args.file)
-    name, options = wf.models["structure"]
-    solver = get_registry().create("structure", name, options)
     max_rpm = args.max_rpm or wf.condition.rotor_speed * 60 / (2 * np.pi)
-    started, t0 = provenance.now(), time.perf_counter()
-    ds = campbell(wf.rotor, solver, default_rotor_speeds(args.speeds, max_rpm))
-    record = {"case": "", "step": "campbell", "started": started, "finished": provenance.now(),
-              "wall_time": time.perf_counter() - t0, "host": provenance.environment()["host"]}
+    # the same computation as the study product modes.nc (rotorstab.engine.modes), on this command's speeds
+    ds = compute_modes(wf, default_rotor_speeds(args.speeds, max_rpm), kind="campbell")
     directory = Path(args.out).resolve() if args.out else wf.output_directory()
-    doc = provenance.document(wf, kind="campbell", steps=[record],
-                              plugins={"structure": plugin_records(wf)["structure"]})
-    path = write_dataset(provenance.attach(ds, doc, wf.text, f"rotorstab Campbell diagram: {wf.rotor.name}"),
-                         directory / "campbell.nc")
-    png = plot_campbell(ds, directory / "campbell.png", wf.rotor.measured_frequencies or None,
-                        title=f"Campbell diagram, {wf.rotor.name}")
+    path = write_dataset(ds, directory / "campbell.nc")
+    png = save_figure(campbell_plot(ds, wf.rotor.measured_frequencies or None,
+                                    title=f"Campbell diagram, {wf.rotor.name}"), directory / "campbell.png")
     top = ds.isel(rotor_speed=-1)
     print(f"rotating natural frequencies at {float(top['rotor_speed_rpm']):.0f} rpm ({wf.rotor.name}):")
     rev = float(top["rotor_speed"]) / (2 * np.pi)

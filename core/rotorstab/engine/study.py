@@ -7,6 +7,8 @@
 ``identification.nc``   H, coherence, RMA per case, along the sweep
 ``structure.nc``        modal and multiblade structural models along the sweep
 ``trim.nc``             the trimmed aeroelastic equilibria (loads, inflow, deformation) along the sweep
+``modes.nc``            the blade's natural frequencies against rotor speed (Campbell diagram,
+                        :mod:`rotorstab.engine.modes`), reused while its inputs are unchanged
 ``cases/<case>/<step>.nc``  every step result of every case (the cache)
 ``rotorstab.log``       the log, with the traceback of every failed case
 ``.rotorstab.engine.lock``     while a run is on: who runs it (:mod:`rotorstab.engine.lock`)
@@ -40,7 +42,7 @@ from rotorstab.engine.sweep import CaseOutcome, SweepReport, plugin_records, run
 from rotorstab.engine.workflow import CONDITION_UNITS, Workflow, load_workflow
 from rotorstab.errors import EnvironmentFault, UsageError, environment_fault
 
-__all__ = ["Study", "run", "assemble"]
+__all__ = ["Study", "run", "assemble", "load_study", "cases_dataset", "STUDY_FILES"]
 
 log = logging.getLogger("rotorstab")
 
@@ -130,9 +132,8 @@ def _sweep_coord(workflow: Workflow) -> tuple[str, np.ndarray, dict]:
     return name, values, {"units": unit, "long_name": name.replace("_", " ")}
 
 
-def _concat(datasets: list[xr.Dataset | None], workflow: Workflow) -> xr.Dataset:
-    """Concatenate case datasets along the sweep; failed cases become NaN."""
-    name, values, attrs = _sweep_coord(workflow)
+def _concat(datasets: list[xr.Dataset | None], name: str, values: np.ndarray, attrs: dict) -> xr.Dataset:
+    """Concatenate case datasets along the sweep coordinate ``name`` (``values``, ``attrs``); None cases become NaN."""
     present = [d for d in datasets if d is not None]
     if not present:
         return xr.Dataset(coords={name: (name, values, attrs)})
@@ -185,7 +186,7 @@ def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[s
 
     for kind, cases in (("results", stab), ("identification", by_step["identification"]),
                         ("structure", by_step["structure"]), ("trim", by_step["trim"])):
-        ds = _concat(cases, workflow)
+        ds = _concat(cases, *_sweep_coord(workflow))
         ds["case_status"] = ((name,), status, {"units": "1", "long_name": "case status (ok or failed)"})
         ds["case_error"] = ((name,), errors, {"units": "1", "long_name": "error of a failed case"})
         ds["case_traceback"] = ((name,), np.array([o.traceback for o in report.outcomes]),
@@ -193,7 +194,21 @@ def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[s
         doc = provenance.document(workflow, kind=kind, steps=steps, plugins=plugins, upstream=upstream)
         ds = provenance.attach(ds, doc, workflow.text, f"rotorstab {kind}: {workflow.name}")
         files[kind] = write_dataset(ds, directory / f"{kind}.nc")
+    _add_modes(workflow, directory, files)
     return files
+
+
+def _add_modes(workflow: Workflow, directory: Path, files: dict[str, Path]) -> None:
+    """``modes.nc`` into ``files``; a structural plugin that cannot make it costs only that file (logged)."""
+    from rotorstab.engine.modes import study_modes
+
+    try:
+        files["modes"] = study_modes(workflow, directory)
+    except Exception as exc:
+        if environment_fault(exc, directory) is not None:
+            raise  # a full disk or a read-only directory is the run's fault, reported by _assemble
+        log.warning("modes.nc not written: %s: %s", type(exc).__name__, exc)
+        log.debug("modes.nc", exc_info=True)
 
 
 def run(workflow: str | Path | Workflow, *, out: str | Path | None = None, workers: int | None = None,
@@ -307,3 +322,98 @@ def _assemble(wf: Workflow, directory: Path, report: SweepReport) -> dict[str, P
 def failure_summary(outcomes: list[CaseOutcome]) -> str:
     """One line per failed case."""
     return "\n".join(f"  {o.case.label}: step {o.failed_step}: {o.error}" for o in outcomes if o.status != "ok")
+
+
+# --------------------------------------------------------------------------- reading a study back
+
+#: name of an assembled file -> the case step it is made of
+STUDY_FILES = {"results": "stability", "identification": "identification", "structure": "structure", "trim": "trim"}
+
+
+def _case_of(ds: xr.Dataset) -> tuple[str, float] | None:
+    """(sweep parameter, value) of a case file, from its provenance; None for anything else."""
+    try:
+        case = provenance.read(ds)["case"]
+        return str(case["parameter"]), float(case["value"])
+    except Exception:  # no case record: not a case file
+        return None
+
+
+def cases_dataset(directory: str | Path, step: str) -> xr.Dataset | None:
+    """Concatenate the per-case step files ``directory/cases/*/<step>.nc`` along the sweep.
+
+    The fallback when an assembled file (``identification.nc``, ...) is missing (an interrupted
+    assembly): the same concatenation as :func:`assemble`, of the cases that have the step, with every
+    case ``ok``.  The first case's provenance, workflow text and revision stand for the study's.
+
+    Returns
+    -------
+    xarray.Dataset or None
+        None without any readable case file of the step.
+    """
+    found: list[tuple[float, xr.Dataset]] = []
+    param = None
+    for path in sorted(Path(directory, "cases").glob(f"*/{step}.nc")):
+        try:
+            ds = open_dataset(path)
+        except Exception:  # a broken cache file: skip that case
+            log.warning("cannot read %s", path)
+            continue
+        cv = _case_of(ds)
+        if cv is not None:
+            param = cv[0]
+            found.append((cv[1], ds))
+    if not found or param is None:
+        return None
+    found.sort(key=lambda x: x[0])
+    values = np.array([v for v, _ in found])
+    attrs = {"units": CONDITION_UNITS[param][0] if param in CONDITION_UNITS else "",
+             "long_name": param.replace("_", " ")}
+    out = _concat([ds for _, ds in found], param, values, attrs)
+    out["case_status"] = ((param,), np.array(["ok"] * values.size), {"units": "1", "long_name": "case status"})
+    out.attrs.update({k: v for k, v in found[0][1].attrs.items()
+                      if k in ("provenance", "workflow_text", "source_revision", "rotorstab_version")})
+    return out
+
+
+def _open_or_none(path: Path) -> xr.Dataset | None:
+    if not path.exists():
+        return None
+    try:
+        return open_dataset(path)
+    except Exception:  # an unreadable file is rebuilt from the case files (or left out)
+        log.warning("cannot read %s", path, exc_info=True)
+        return None
+
+
+def load_study(directory: str | Path, files: dict[str, Path] | None = None) -> dict[str, xr.Dataset | None]:
+    """Open the result files of a study directory: ``results``, ``identification``, ``structure``, ``trim``
+    and ``modes``.
+
+    An assembled file that is missing or unreadable is rebuilt from the per-case step files
+    (:func:`cases_dataset`), with a warning; None if that fails too.  ``modes`` is None for a study
+    made before ``modes.nc`` existed (:data:`rotorstab.engine.modes.HOW_TO_MAKE`).
+
+    Parameters
+    ----------
+    directory : path
+        The study's output directory.
+    files : dict, optional
+        Name -> path overriding ``<directory>/<name>.nc``.
+    """
+    directory = Path(directory)
+    files = dict(files or {})
+    out: dict[str, xr.Dataset | None] = {}
+    for name, step in STUDY_FILES.items():
+        ds = _open_or_none(Path(files.get(name, directory / f"{name}.nc")))
+        if ds is None:
+            try:
+                ds = cases_dataset(directory, step)
+            except Exception as exc:  # the fallback is best effort
+                log.warning("cannot rebuild %s from the case files: %s", name, exc)
+                ds = None
+            if ds is not None:
+                log.warning("%s.nc missing: rebuilt from the case files", name)
+        out[name] = ds
+    out["modes"] = _open_or_none(Path(files.get("modes", directory / "modes.nc")))
+    return out

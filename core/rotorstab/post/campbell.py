@@ -1,4 +1,5 @@
-"""Campbell diagram: blade natural frequencies against rotor speed, and its plot.
+"""Campbell diagram: blade natural frequencies against rotor speed (compute only; drawn by
+:func:`rotorstab.post.plots.campbell_plot`, made a study product by :mod:`rotorstab.engine.modes`).
 
 :func:`campbell` works with any :class:`~rotorstab.roles.StructuralSolver`:
 it calls ``linearize`` with zero section loads at each rotor speed (the
@@ -13,15 +14,13 @@ a label missing at some speed gives NaN there.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import xarray as xr
 from rotorstab.kinematics import OperatingCondition, SectionLoads
 from rotorstab.roles import StructuralSolver
 from rotorstab.rotor import Rotor
 
-__all__ = ["campbell", "plot_campbell", "default_rotor_speeds"]
+__all__ = ["campbell", "default_rotor_speeds"]
 
 _RPM = 60.0 / (2.0 * np.pi)
 
@@ -101,69 +100,3 @@ def campbell(
                "structure_plugin_version": str(getattr(structure, "version", "?")),
                "rotor": rotor.name},
     )
-
-
-def plot_campbell(ds: xr.Dataset, path: str | Path, measured: dict | None = None, max_per_rev: int = 6,
-                  title: str | None = None) -> Path:
-    """Write a PNG Campbell diagram.
-
-    Parameters
-    ----------
-    ds : xarray.Dataset
-        A :func:`campbell` result.
-    path : str or Path
-        Output PNG file.
-    measured : dict, optional
-        ``rotor.measured_frequencies``: ``nonrotating`` {mode: Hz} drawn at 0
-        rpm, ``rotating`` [{rotor_speed (rpm), frequencies {mode: Hz}}].
-    max_per_rev : int
-        Draw the 1/rev ... ``max_per_rev``/rev lines.
-
-    Returns
-    -------
-    Path
-        The file written.
-    """
-    from matplotlib.figure import Figure  # no pyplot: no GUI backend, safe in workers
-
-    path = Path(path)
-    rpm = ds["rotor_speed_rpm"].values
-    fig = Figure(figsize=(7.5, 5.5), dpi=120)
-    ax = fig.add_subplot()
-    top = np.nanmax(ds["frequency"].values) * 1.08 if ds["frequency"].size else 1.0
-    for n in range(1, max_per_rev + 1):
-        f = n * rpm / 60.0
-        ax.plot(rpm, f, color="0.6", lw=0.8, ls="--", zorder=1)
-        # label the per-rev line where it leaves the plot
-        i = np.searchsorted(f, top)
-        x_lab, y_lab = (rpm[-1], f[-1]) if i >= rpm.size else (rpm[i], top)
-        if y_lab <= top:
-            ax.annotate(f"{n}/rev", (x_lab, min(y_lab, top)), fontsize=7, color="0.4",
-                        xytext=(-2, -10), textcoords="offset points", ha="right")
-    colors = {}
-    for k, mode in enumerate(ds["mode"].values):
-        line, = ax.plot(rpm, ds["frequency"].isel(mode=k).values, lw=1.8, label=str(mode), zorder=3)
-        colors[str(mode)] = line.get_color()
-    if measured:
-        first = True
-        for mode, f in (measured.get("nonrotating") or {}).items():
-            ax.plot([0.0], [f], "o", mfc="none", mec=colors.get(mode, "k"), mew=1.5, ms=7, zorder=4,
-                    label="measured" if first else None)
-            first = False
-        for point in measured.get("rotating") or []:
-            for mode, f in point["frequencies"].items():
-                ax.plot([point["rotor_speed"]], [f], "o", mfc="none", mec=colors.get(mode, "k"), mew=1.5,
-                        ms=7, zorder=4, label="measured" if first else None)
-                first = False
-    ax.set_xlim(rpm.min(), rpm.max() if rpm.max() > rpm.min() else rpm.min() + 1)
-    ax.set_ylim(0.0, top)
-    ax.set_xlabel("rotor speed (rpm)")
-    ax.set_ylabel("natural frequency (Hz)")
-    ax.set_title(title or f"Campbell diagram - {ds.attrs.get('rotor', 'rotor')}, "
-                 f"collective {np.degrees(ds.attrs.get('collective_pitch', 0.0)):.1f} deg")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left", ncol=2)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path)
-    return path

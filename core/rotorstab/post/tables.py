@@ -1,0 +1,103 @@
+"""Tables of a study as data, and their Markdown rendering.
+
+:func:`mode_table` gives the frequency, decay rate and damping ratio of the poles of one mode per case and
+track label as an :class:`xarray.Dataset`; :func:`critical_table` the least damped structural pole of each
+system of one case; :func:`markdown_table` renders rows of cells.  A study's report arranges them
+(``workflows/sharpe/report.py``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from rotorstab.post.poles import critical_pole, lag_poles, select_case, subsystem_poles, sweep_dim
+
+__all__ = ["num", "markdown_table", "mode_table", "mode_table_markdown", "critical_table", "critical_table_markdown"]
+
+
+def num(x: float | None, fmt: str = ".3g") -> str:
+    """A number for a table cell; ``-`` for None or a non-finite value."""
+    return "-" if x is None or not np.isfinite(x) else format(x, fmt)
+
+
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    """The lines of a Markdown table: the header, the rule, one line per row."""
+    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
+        ["| " + " | ".join(row) + " |" for row in rows]
+
+
+def mode_table(results: xr.Dataset, mode: str = "lag1", system: str = "complete") -> xr.Dataset:
+    """Frequency (Hz), decay rate (1/s) and damping ratio (1) of the poles of ``mode`` per case and track label.
+
+    The poles are those of :func:`rotorstab.post.poles.lag_poles` (the label the stability plugin's tracking
+    gave them along the sweep, ``<mode>_<multiblade coordinate>``).
+
+    Returns
+    -------
+    xarray.Dataset
+        ``frequency``, ``decay_rate``, ``damping_ratio`` on (sweep dimension, ``label``), NaN where a case
+        has no pole of that label; no variables when the results have no such pole.
+    """
+    series = lag_poles(results, mode, system)
+    dim = sweep_dim(results) or "case"
+    labels = [k for k in series if k != "sweep"]
+    attrs = {"frequency": ("Hz", "frequency"), "decay_rate": ("1/s", "decay rate -Re(lambda)"),
+             "damping_ratio": ("1", "damping ratio -Re(lambda)/|lambda|")}
+    coords = {dim: (dim, series["sweep"], dict(results[dim].attrs) if dim in results.coords else {}),
+              "label": ("label", np.array(labels, dtype=str))}
+    data = {var: ((dim, "label"), np.column_stack([series[lab][var] for lab in labels]),
+                  {"units": u, "long_name": f"{mode} {name}"})
+            for var, (u, name) in attrs.items()} if labels else {}
+    return xr.Dataset(data, coords=coords, attrs={"mode": mode, "system": system})
+
+
+def mode_table_markdown(table: xr.Dataset, name: str = "") -> list[str]:
+    """Markdown of a :func:`mode_table`: per label its decay rate (1/s) and damping ratio (%) by case."""
+    dim = next(d for d in table.dims if d != "label")
+    prefix = f"{name} " if name else ""
+    labels = [str(s) for s in table["label"].values]
+    header = [dim.replace("_", " ")] + [f"{prefix}{lab} {col}" for lab in labels
+                                        for col in ("decay rate (1/s)", "damping ratio (%)")]
+    rows = [[f"{float(v):g}"] + [cell for lab in labels for cell in (
+        num(float(table["decay_rate"].sel({dim: v, "label": lab})), ".3f"),
+        num(100 * float(table["damping_ratio"].sel({dim: v, "label": lab})), ".3f"))]
+        for v in table[dim].values]
+    return markdown_table(header, rows)
+
+
+def critical_table(results: xr.Dataset, case: float | None = None,
+                   systems: Sequence[str] = ("complete", "collective", "differential")) -> list[dict[str, Any]]:
+    """The least damped structural pole of each system at one case, and the structural pole of the same mode.
+
+    Returns
+    -------
+    list of dict
+        ``system``, ``label``, ``frequency`` (Hz), ``decay_rate`` (1/s), ``damping_ratio`` (1); the last row
+        (``system`` ``structural``) is the pole of the complete system's critical mode without aerodynamics,
+        its round-off decay (below 1e-9) set to 0.
+    """
+    one = select_case(results, case)
+    rows = [{"system": s, **c} for s in systems if (c := critical_pole(one, s)) is not None]
+    crit = critical_pole(one)
+    structural = subsystem_poles(one, "structural")
+    if crit is not None and structural is not None:
+        hit = np.flatnonzero(structural["label"] == crit["label"])
+        if hit.size:
+            k = hit[0]
+            # round-off of an undamped structure (1e-13 1/s) printed as 0
+            rows.append({"system": "structural", "label": str(structural["label"][k]),
+                         "frequency": float(structural["frequency"][k]),
+                         **{key: float(0.0 if abs(structural[key][k]) < 1e-9 else structural[key][k])
+                            for key in ("decay_rate", "damping_ratio")}})
+    return rows
+
+
+def critical_table_markdown(rows: list[dict[str, Any]], names: dict[str, str] | None = None) -> list[str]:
+    """Markdown of a :func:`critical_table`; ``names`` renames the systems in the first column."""
+    names = {"structural": "structure without aerodynamics", **(names or {})}
+    return markdown_table(["system", "mode", "frequency (Hz)", "decay rate (1/s)", "damping ratio (%)"],
+                          [[names.get(r["system"], r["system"]), r["label"], f"{r['frequency']:.2f}",
+                            f"{r['decay_rate']:.3g}", f"{100 * r['damping_ratio']:.3g}"] for r in rows])
