@@ -6,7 +6,8 @@ import numpy as np
 import xarray as xr
 from references.struct_references import rotating_flap_frobenius, uniform_rotor
 from rotorstab import StructuralSolver
-from rotorstab.post.campbell import campbell, default_rotor_speeds, plot_campbell
+from rotorstab.post.campbell import campbell, default_rotor_speeds
+from rotorstab.post.plots import campbell_plot, save_figure
 from rotorstab_timoshenko.plugin import TimoshenkoStructure
 
 
@@ -55,9 +56,16 @@ def test_generic_path_matches_modes_by_label():
 def test_plot_writes_png_with_measured_points(tmp_path):
     rotor = uniform_rotor()
     ds = campbell(rotor, TimoshenkoStructure(), default_rotor_speeds(11, 60.0))
-    out = plot_campbell(ds, tmp_path / "campbell.png",
-                        {"nonrotating": {"flap1": 0.56}, "rotating": [{"rotor_speed": 30.0,
-                                                                         "frequencies": {"lag1": 1.2}}]})
+    fig = campbell_plot(ds, {"nonrotating": {"flap1": 0.56}, "rotating": [{"rotor_speed": 30.0,
+                                                                            "frequencies": {"lag1": 1.2}}]})
+    out = save_figure(fig, tmp_path / "campbell.png")
+    # what is drawn: one line per mode, 6 per-rev lines, the two measured points, the axes' units
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "rotor speed (rpm)" and ax.get_ylabel() == "natural frequency (Hz)"
+    assert len(ax.lines) == ds.sizes["mode"] + 6 + 2
+    np.testing.assert_allclose(ax.lines[6].get_xdata(), ds["rotor_speed_rpm"].values)
+    np.testing.assert_allclose(ax.lines[6].get_ydata(), ds["frequency"].isel(mode=0).values)
+    assert [tuple(line.get_xydata()[0]) for line in ax.lines[-2:]] == [(0.0, 0.56), (30.0, 1.2)]
     assert out.exists() and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 10_000
 
 

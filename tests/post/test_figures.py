@@ -1,8 +1,8 @@
-"""The study figures (rotorstab.post.figures): drawn from a run, skipped gracefully without their data.
+"""The study figures (rotorstab.post.figures, .plots, .poles): drawn from a run, skipped gracefully without their data.
 
 Physics references: the critical-pole and lag-pole selectors are checked on synthetic results
-whose answer is known by construction; the figures themselves are checked as files (valid PNG,
-reasonable size), since their content is the data they plot.
+whose answer is known by construction; the figures are checked for what they draw (axes labels,
+number of lines and points, data ranges against the dataset) and as files (valid PNG, reasonable size).
 """
 
 from __future__ import annotations
@@ -18,6 +18,8 @@ import rotorstab
 import xarray as xr
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.post import figures as fg
+from rotorstab.post import poles as pl
+from rotorstab.post.plots import lag_decay_plot, pole_map_plot, root_locus_plot, save_figure
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -74,18 +76,18 @@ def test_critical_pole_is_least_damped_structural_pole():
     # by construction the lag pole (decay 1.5 1/s) is the least damped non-aero pole; the aero pole
     # (decay 50) and flap (20) are not
     res = synthetic_results(np.array([1.0, 1.5, 2.0]))
-    case = fg.select_case(res, 1.2)  # closest case to 1.2 deg is 1 deg
+    case = pl.select_case(res, 1.2)  # closest case to 1.2 deg is 1 deg
     assert float(case["collective_pitch"]) == 1.0
-    crit = fg.critical_pole(case)
+    crit = pl.critical_pole(case)
     assert crit["label"] == "lag1_collective"
     assert crit["decay_rate"] == pytest.approx(1.5)
     assert crit["frequency"] == pytest.approx(25.0)
-    assert fg.critical_pole(case, "differential")["decay_rate"] == pytest.approx(1.6)
+    assert pl.critical_pole(case, "differential")["decay_rate"] == pytest.approx(1.6)
 
 
 def test_lag_poles_follow_the_labels():
     decay = np.array([0.5, 1.0, 3.0, 2.0])
-    series = fg.lag_poles(synthetic_results(decay))
+    series = pl.lag_poles(synthetic_results(decay))
     assert sorted(k for k in series if k != "sweep") == ["lag1_collective", "lag1_differential"]
     np.testing.assert_allclose(series["lag1_collective"]["decay_rate"], decay)
     np.testing.assert_allclose(series["lag1_differential"]["decay_rate"], decay + 0.1)
@@ -98,15 +100,15 @@ def test_failed_cases_are_left_out():
     res = synthetic_results(np.array([1.0, 2.0, 3.0]))
     res["case_status"] = (("collective_pitch",), np.array(["ok", "failed", "ok"]),
                           {"units": "1", "long_name": "status"})
-    assert list(fg.ok_cases(res)["collective_pitch"].values) == [0.0, 2.0]
-    assert float(fg.select_case(res, 1.0)["collective_pitch"]) in (0.0, 2.0)
+    assert list(pl.ok_cases(res)["collective_pitch"].values) == [0.0, 2.0]
+    assert float(pl.select_case(res, 1.0)["collective_pitch"]) in (0.0, 2.0)
 
 
 def test_synthetic_pole_figures(tmp_path):
     res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
-    check_png(fg.pole_map_figure(res, tmp_path / "p.png"))
-    check_png(fg.root_locus_figure(res, tmp_path / "r.png"))
-    check_png(fg.lag_decay_figure({"bem": res, "llfw": res}, tmp_path / "l.png"))
+    check_png(save_figure(pole_map_plot(res), tmp_path / "p.png"))
+    check_png(save_figure(root_locus_plot(res), tmp_path / "r.png"))
+    check_png(save_figure(lag_decay_plot({"bem": res, "llfw": res}), tmp_path / "l.png"))
 
 
 def test_missing_data_is_skipped_not_raised(tmp_path, caplog):

@@ -1,4 +1,5 @@
-"""The validation report (rotorstab.post.report): findings computed from the data, the Markdown file, the CLI.
+"""The Sharpe validation report (workflows/sharpe/report.py): findings computed from the data, the Markdown file,
+the command line.
 
 The findings are checked on synthetic datasets whose verdict is known by construction (a lag
 decay rate that decreases with collective must give "does not hold", a block-diagonal
@@ -7,17 +8,33 @@ integral-coherence matrix "holds", ...).
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import shutil
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 import rotorstab
-import rotorstab.post.figures
 import xarray as xr
 from rotorstab.engine.results import open_dataset
-from rotorstab.post import report as rp
+from rotorstab.engine.study import load_study
 from test_figures import check_png, sharpe_two_cases, synthetic_results  # noqa: F401 (fixture)
+
+REPORT = Path(__file__).resolve().parents[2] / "workflows" / "sharpe" / "report.py"
+
+
+def _load_report():
+    """The Sharpe report script as a module (it is run as a script, not installed)."""
+    spec = importlib.util.spec_from_file_location("sharpe_report", REPORT)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+rp = _load_report()
 
 
 def _ident(off_block: float, on_block: float = 90.0) -> xr.Dataset:
@@ -154,24 +171,32 @@ def test_sharpe_two_case_report(sharpe_two_cases, tmp_path):  # noqa: F811 (the 
     for mode, hz in (("flap1", "5.22"), ("lag1", "23.79"), ("flap2", "30.05"), ("torsion1", "45.89")):
         assert any(line.startswith(f"| {mode} | {hz} |") for line in text.splitlines()), mode
     # the verdicts printed are those computed from the files
-    data = rotorstab.post.figures.load_study(sharpe_two_cases.directory)
+    data = load_study(sharpe_two_cases.directory)
     expected = [rp.block_diagonal_finding(data["identification"]), rp.critical_lag_finding(data["results"]),
                 rp.lag_growth_finding(data["results"]), rp.coincidence_finding(data["results"])]
     lines = [x for x in text.splitlines() if x[:3] in ("1. ", "2. ", "3. ", "4. ")]
     assert [x.split("**")[1] for x in lines] == [f.verdict for f in expected]
     assert len(list((tmp_path / "figures").glob("fig*.png"))) == 9
+    assert (tmp_path / "figures" / "rma_bode.png").exists()  # the rma plugin's figure through the hook
 
 
-def test_report_subcommand_help_and_bad_directory(tmp_path, capsys):
-    # `rotorstab report --help` is argparse's help (exit 0), a missing directory one line and exit 2
-    from rotorstab import cli
-
+def test_report_script_help_and_bad_directory(tmp_path, capsys):
+    # `python workflows/sharpe/report.py --help` is argparse's help (exit 0), a missing directory one line and
+    # exit 2 (formerly the `rotorstab report` subcommand; the core has no study's report any more)
     with pytest.raises(SystemExit) as stop:
-        cli.main(["report", "--help"])
+        rp.main(["--help"])
     assert stop.value.code == 0
     assert "--llfw" in capsys.readouterr().out
-    assert cli.main(["report", str(tmp_path / "missing")]) == 2
+    assert rp.main([str(tmp_path / "missing")]) == 2
     assert "is not a directory" in capsys.readouterr().err
+
+
+def test_core_has_no_report_subcommand(capsys):
+    from rotorstab import cli
+
+    with pytest.raises(SystemExit):
+        cli.main(["report", "--help"])
+    assert "invalid choice" in capsys.readouterr().err
 
 
 def test_lag_table_reports_the_validation_error():

@@ -244,8 +244,8 @@ def _previous_table(fidelities: dict[str, xr.Dataset | None], previous: tuple[li
                   if f"{name}_{label}" in columns]
     if not pairs:
         return []
-    header = ["collective pitch (deg)"] + [f"{n} {lab} {col}" for n, lab, _ in pairs
-                                           for col in ("previous (1/s)", "now (1/s)", "change (%)")]
+    header = ["collective pitch (deg)"] + [h for n, lab, _ in pairs
+                                           for h in (f"{n} {lab} previous (1/s)", f"{n} {lab} now (1/s)", "change (%)")]
     rows = [[f"{v:g}"] + [c for name, label, series in pairs for c in _previous_cells(
         columns[f"{name}_{label}"][np.flatnonzero(np.isclose(old_sweep, v))[0]], series, label, v)]
         for v in sorted({float(x) for x in old_sweep})]

@@ -25,8 +25,10 @@ def num(x: float | None, fmt: str = ".3g") -> str:
 
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
     """The lines of a Markdown table: the header, the rule, one line per row."""
-    return ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)] + \
-        ["| " + " | ".join(row) + " |" for row in rows]
+    def line(cells: Sequence[str]) -> str:
+        return "|" + "".join(f" {c} |" if c else " |" for c in cells)
+
+    return [line(header), "|" + "---|" * len(header)] + [line(row) for row in rows]
 
 
 def mode_table(results: xr.Dataset, mode: str = "lag1", system: str = "complete") -> xr.Dataset:

@@ -145,9 +145,14 @@ def validation_plot(identification: xr.Dataset, case: float | None = None, outpu
 
 
 def on_block_pairs(h: xr.DataArray, count: int = 4) -> list[str]:
-    """Up to ``count`` coordinates that are also outputs (each on its own generalised force), in file order."""
+    """Up to ``count`` coordinates that are also outputs (each on its own generalised force), taken in turn from
+    each multiblade group (``*_collective``, ``*_differential``, ...) so that every block is shown, in file order."""
     outputs = {str(s) for s in h[h.dims[1]].values}
-    return [str(c) for c in h[h.dims[2]].values if str(c) in outputs][:count]
+    groups: dict[str, list[str]] = {}
+    for c in (str(c) for c in h[h.dims[2]].values if str(c) in outputs):
+        groups.setdefault(c.rpartition("_")[2], []).append(c)
+    turns = [[g[k] for g in groups.values() if k < len(g)] for k in range(max(map(len, groups.values()), default=0))]
+    return [c for turn in turns for c in turn][:count]
 
 
 def bode_plot(identification: xr.Dataset, case: float | None = None, coordinates: list[str] | None = None,
