@@ -179,3 +179,107 @@ def test_sharpe_two_cases_all_figures(sharpe_two_cases):
     assert set(figs) == names
     for path in figs.values():
         check_png(path, min_bytes=15_000)
+
+
+# --------------------------------------------------------------------------- what the plots draw
+
+def _offsets(ax) -> np.ndarray:
+    """All scatter points of an Axes, (n, 2)."""
+    parts = [c.get_offsets() for c in ax.collections if len(c.get_offsets())]
+    return np.concatenate(parts) if parts else np.zeros((0, 2))
+
+
+def test_pole_map_draws_the_poles_of_the_chosen_case():
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    fig = pole_map_plot(res, 6.0)
+    main, zoom = fig.axes[:2]
+    assert main.get_xlabel() == "real part of the eigenvalue, Re(lambda) (1/s)"
+    assert main.get_ylabel() == "frequency, Im(lambda)/2pi (Hz)"
+    assert "collective pitch 6 deg" in main.get_title()
+    # the abscissa spans the structural poles (-20 to 0 1/s): the aerodynamic pole (decay 50 1/s) of each system
+    # is off scale and counted
+    assert "(1 faster aerodynamic poles off scale, not shown)" in main.get_title()
+    pts = _offsets(main)
+    case = pl.select_case(res, 6.0)
+    inside = [(re, f) for s in pl.SYSTEMS if (p := pl.subsystem_poles(case, s)) is not None
+              for re, f in zip(p["real"], p["frequency"], strict=True) if re >= main.get_xlim()[0]]
+    assert len(pts) == len(inside)
+    assert pts[:, 0].min() >= main.get_xlim()[0] and pts[:, 0].max() <= main.get_xlim()[1]
+    np.testing.assert_allclose(sorted(pts[:, 1]), sorted(f for _, f in inside))
+    assert zoom.get_title() == "critical pole: lag1_collective"
+    crit = pl.critical_pole(case)
+    assert zoom.get_xlim()[0] < crit["real"] < zoom.get_xlim()[1]
+
+
+def test_root_locus_draws_every_structural_pole_of_the_sweep():
+    decay = np.linspace(0.5, 4.0, 5)
+    res = synthetic_results(decay, np.linspace(0.0, 12.0, 5))
+    fig = root_locus_plot(res)
+    ax = fig.axes[0]
+    pts = _offsets(ax)
+    # collective subsystem: flap1 and lag1 per case (aero1 is not structural)
+    assert len(pts) == 2 * 5
+    lag = pts[np.isclose(pts[:, 1], 25.0)]
+    np.testing.assert_allclose(sorted(lag[:, 0]), sorted(-decay))
+    # one grey track per mode label, plus the imaginary axis
+    assert len(ax.lines) == 2 + 1
+    assert fig.axes[1].get_ylabel() == "collective pitch (deg)"  # the colour bar: the sweep
+
+
+def test_lag_decay_plot_lines_match_the_poles():
+    decay = np.array([0.5, 1.0, 3.0, 2.0])
+    res = synthetic_results(decay)
+    fig = lag_decay_plot({"bem": res, "llfw": res})
+    ax_s, ax_z = fig.axes
+    assert ax_s.get_ylabel() == "lag decay rate sigma = -Re(lambda) (1/s)"
+    assert ax_z.get_ylabel() == "lag damping ratio (%)" and ax_z.get_xlabel() == "collective pitch (deg)"
+    data = [line for line in ax_s.lines if line.get_label().startswith(("bem", "llfw"))]
+    assert [line.get_label() for line in data] == ["bem: lag1_collective", "bem: lag1_differential",
+                                                   "llfw: lag1_collective", "llfw: lag1_differential"]
+    np.testing.assert_allclose(data[0].get_ydata(), decay)
+    np.testing.assert_allclose(data[1].get_ydata(), decay + 0.1)
+    zeta = [line for line in ax_z.lines if line.get_label() == "bem: lag1_collective"][0]
+    np.testing.assert_allclose(zeta.get_ydata(), 100 * decay / np.abs(-decay + 2j * np.pi * 25.0))
+
+
+def test_plots_draw_into_given_axes():
+    from rotorstab.post.plots import new_figure
+
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    fig = new_figure((10.0, 4.0))
+    left, right = fig.subplots(1, 2)
+    assert root_locus_plot(res, ax=left) is fig
+    assert lag_decay_plot(res, ax=[right, right]) is fig
+    assert len(_offsets(left)) == 10
+    with pytest.raises(ValueError, match="2 axes"):
+        lag_decay_plot(res, ax=left)
+
+
+def test_campbell_figure_without_modes_says_how_to_make_it():
+    with pytest.raises(LookupError, match="rotorstab run WORKFLOW"):
+        fg.campbell_figure(None)
+
+
+def test_toy_study_campbell_is_read_from_modes_nc(toy_study):
+    # reference: the study's modes.nc, which the engine wrote once; the figure draws its frequencies
+    from rotorstab.engine.results import open_dataset
+
+    modes = open_dataset(toy_study.files["modes"])
+    fig = fg.campbell_figure(modes)
+    ax = fig.axes[0]
+    mode_lines = [line for line in ax.lines if line.get_label() in [str(m) for m in modes["mode"].values]]
+    assert len(mode_lines) == modes.sizes["mode"]
+    np.testing.assert_allclose(mode_lines[0].get_ydata(), modes["frequency"].isel(mode=0).values)
+    assert ax.get_xlim()[1] == pytest.approx(float(modes["rotor_speed_rpm"].max()))
+
+
+def test_toy_study_has_the_third_party_figure(toy_study):
+    # the toy package's rotorstab_figures hook: one point per finite pole frequency of every case
+    from rotorstab.engine.results import open_dataset
+    from rotorstab_toy.figures import pole_frequencies_plot
+
+    assert (toy_study.directory / "figures" / "toy_pole_frequencies.png").exists()
+    res = open_dataset(toy_study.files["results"])
+    ax = pole_frequencies_plot(res).axes[0]
+    assert ax.get_ylabel() == "pole frequency (Hz)"
+    assert len(ax.lines[0].get_xdata()) == int(np.isfinite(res["frequency"].values).sum())

@@ -158,6 +158,33 @@ def test_report_from_case_files_only(toy_dir, tmp_path):
     assert "Workflow `toy`" in part
 
 
+def test_workflow_rebuilt_without_a_file_left(toy_dir, tmp_path, monkeypatch):
+    # the workflow file gone: the report rebuilds the workflow from the text the results embed, through a
+    # temporary directory that is removed; nothing is written into the results directory
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    before = sorted(p.relative_to(toy_dir) for p in toy_dir.rglob("*"))
+    res = open_dataset(toy_dir / "results.nc")
+    prov = json.loads(res.attrs["provenance"])
+    prov["workflow"]["path"] = str(tmp_path / "gone" / "toy.yaml")
+    res.attrs["provenance"] = json.dumps(prov)
+    wf = rp.workflow_of(res)
+    assert wf.name == "toy" and wf.rotor.name
+    assert list(tmp_path.iterdir()) == []
+    assert sorted(p.relative_to(toy_dir) for p in toy_dir.rglob("*")) == before
+
+
+def test_report_without_modes_nc_says_how_to_make_it(toy_dir, tmp_path):
+    d = tmp_path / "old_study"
+    shutil.copytree(toy_dir, d)
+    (d / "modes.nc").unlink()
+    text = rp.report(d, None, tmp_path / "r.md", draw=False).read_text()
+    table2 = text[text.index("## Table 2"):text.index("## The critical pole")]
+    assert "the study has no modes.nc" in table2 and "rotorstab run WORKFLOW --out DIR" in table2
+    assert not (d / "modes.nc").exists()  # the report computes nothing
+
+
 def test_cli_rejects_missing_directory(tmp_path, capsys):
     assert rp.main([str(tmp_path / "nope")]) == 2
     assert "not a directory" in capsys.readouterr().err
