@@ -177,6 +177,8 @@ def test_sharpe_two_cases_all_figures(sharpe_two_cases):
                                               (10, "lag_decay")]}
     figs = {k: v for k, v in sharpe_two_cases.files.items() if k.startswith("fig")}
     assert set(figs) == names
+    # and the rma plugin's Bode plot, through the rotorstab_figures hook
+    assert sharpe_two_cases.files["rma_bode"].parent == sharpe_two_cases.directory / "figures"
     for path in figs.values():
         check_png(path, min_bytes=15_000)
 
