@@ -170,6 +170,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="output directory (default: the workflow's output.directory)")
     p.add_argument("--max-rpm", type=float, help="highest rotor speed (rpm; default the workflow's)")
     p.add_argument("--speeds", type=int, default=51, help="number of rotor speeds from 0 (default 51)")
+    p.add_argument("--study", metavar="DIR",
+                   help="write the study product DIR/modes.nc (as `rotorstab run` does) instead of campbell.nc")
     p.set_defaults(func=_cmd_modes)
 
     return parser

@@ -59,8 +59,12 @@ def test_results_layout_and_units(shared):
     assert (shared.directory / "cases" / "collective_pitch_4" / "trim.nc").is_file()
     from rotorstab.engine.results import check_attrs
 
-    files = sorted(shared.directory.glob("*.nc")) + sorted(shared.directory.glob("cases/*/*.nc"))
+    # the four assembled files and the case steps; modes.nc, the study's Campbell product, beside them
+    files = sorted(p for p in shared.directory.glob("*.nc") if p.name != "modes.nc") + \
+        sorted(shared.directory.glob("cases/*/*.nc"))
     assert len(files) == 4 + 3 * 10
+    assert (shared.directory / "modes.nc").is_file()
+    files.append(shared.directory / "modes.nc")
     for path in files:  # every variable of every file says its units and what it is
         assert check_attrs(open_dataset(path)) == [], path
 

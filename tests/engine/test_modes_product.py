@@ -57,3 +57,12 @@ def test_modes_command_is_the_same_computation(toy_workflow, tmp_path, capsys):
     top = float(campbell["rotor_speed"].values[-1])
     np.testing.assert_allclose(campbell["frequency"].isel(rotor_speed=-1).values,
                                modes["frequency"].sel(rotor_speed=top, method="nearest").values, rtol=1e-12)
+
+
+def test_modes_command_writes_the_study_product(toy_workflow, tmp_path, capsys):
+    # for a study directory made before modes.nc existed: the same function as the run
+    assert main(["modes", str(toy_workflow), "--study", str(tmp_path / "old")]) == 0
+    assert capsys.readouterr().out.strip() == f"wrote {tmp_path / 'old' / 'modes.nc'}"
+    ds = open_dataset(tmp_path / "old" / "modes.nc")
+    assert provenance.read(ds)["kind"] == "modes"
+    np.testing.assert_allclose(ds["rotor_speed"].values, study_speeds(load_workflow(toy_workflow)))

@@ -258,7 +258,7 @@ def test_plots_draw_into_given_axes():
 
 
 def test_campbell_figure_without_modes_says_how_to_make_it():
-    with pytest.raises(LookupError, match="rotorstab run WORKFLOW"):
+    with pytest.raises(LookupError, match="rotorstab modes WORKFLOW --study DIR"):
         fg.campbell_figure(None)
 
 

@@ -181,7 +181,7 @@ def test_report_without_modes_nc_says_how_to_make_it(toy_dir, tmp_path):
     (d / "modes.nc").unlink()
     text = rp.report(d, None, tmp_path / "r.md", draw=False).read_text()
     table2 = text[text.index("## Table 2"):text.index("## The critical pole")]
-    assert "the study has no modes.nc" in table2 and "rotorstab run WORKFLOW --out DIR" in table2
+    assert "the study has no modes.nc" in table2 and "rotorstab modes WORKFLOW --study DIR" in table2
     assert not (d / "modes.nc").exists()  # the report computes nothing
 
 

@@ -38,9 +38,8 @@ log = logging.getLogger("rotorstab")
 
 MODES_FILE = "modes.nc"
 #: what to tell the reader of a study directory without ``modes.nc``
-HOW_TO_MAKE = ("run the study's workflow again (`rotorstab run WORKFLOW --out DIR`: every step is reused from the "
-               "cache, the result files and modes.nc are written), or call "
-               "`rotorstab.engine.modes.study_modes(load_workflow(WORKFLOW), DIR)`")
+HOW_TO_MAKE = ("run `rotorstab modes WORKFLOW --study DIR` (the structural plugin's sweep only; the same as "
+               "`rotorstab.engine.modes.study_modes(load_workflow(WORKFLOW), DIR)`), or run the study again")
 #: rotor speeds of the study's Campbell diagram, from rest to the highest rotor speed of the study
 N_SPEEDS = 41
 

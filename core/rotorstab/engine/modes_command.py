@@ -3,6 +3,10 @@
 Writes ``campbell.nc`` (frequency against rotor speed, with provenance) and
 ``campbell.png`` (1/rev to 6/rev lines, measured points from the rotor file)
 into the output directory, and prints the frequencies at the top speed.
+
+``rotorstab modes FILE --study DIR`` writes the study product ``DIR/modes.nc`` instead
+(:func:`rotorstab.engine.modes.study_modes`, what ``rotorstab run`` does when it assembles a
+study), e.g. for a study directory made before ``modes.nc`` existed.
 """
 
 from __future__ import annotations
@@ -11,7 +15,7 @@ import argparse
 from pathlib import Path
 
 import numpy as np
-from rotorstab.engine.modes import compute_modes
+from rotorstab.engine.modes import compute_modes, study_modes
 from rotorstab.engine.results import write_dataset
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.post.campbell import default_rotor_speeds
@@ -23,6 +27,9 @@ __all__ = ["modes"]
 def modes(args: argparse.Namespace) -> int:
     """Run the ``modes`` subcommand (see :func:`rotorstab.cli.build_parser`)."""
     wf = load_workflow(args.file)
+    if getattr(args, "study", None):
+        print(f"wrote {study_modes(wf, Path(args.study).resolve())}")
+        return 0
     max_rpm = args.max_rpm or wf.condition.rotor_speed * 60 / (2 * np.pi)
     # the same computation as the study product modes.nc (rotorstab.engine.modes), on this command's speeds
     ds = compute_modes(wf, default_rotor_speeds(args.speeds, max_rpm), kind="campbell")

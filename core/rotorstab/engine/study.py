@@ -121,8 +121,9 @@ def _remove_partial(directory: Path) -> None:
             path.unlink()
 
 
-#: The assembled files, which must come from one run: after a failed write none of them is kept.
-_ASSEMBLED = ("results", "identification", "structure", "trim")
+#: The assembled files, which must come from one run: after a failed write none of them is kept (modes.nc too,
+#: with its key file: it is made again, or reused, by the next assembly).
+_ASSEMBLED = ("results", "identification", "structure", "trim", "modes")
 
 
 def _sweep_coord(workflow: Workflow) -> tuple[str, np.ndarray, dict]:
@@ -313,6 +314,8 @@ def _assemble(wf: Workflow, directory: Path, report: SweepReport) -> dict[str, P
         for kind in _ASSEMBLED:  # a mix of this run's files and an earlier run's would pass for one study
             with contextlib.suppress(OSError):
                 (directory / f"{kind}.nc").unlink()
+        with contextlib.suppress(OSError):
+            (directory / "modes.key.json").unlink()
         _remove_partial(directory)
         log.error("writing the result files: %s", fault)
         raise EnvironmentFault(f"{fault}; every step is saved, but the result files could not be written: fix "

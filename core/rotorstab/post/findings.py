@@ -2,7 +2,7 @@
 the criterion and the verdict.
 
 The checks here are generic (any rotor, any sweep); a study's report states what it expects by choosing
-the statement, the case, the mode and the limits (e.g. ``workflows/sharpe/report.py``).
+the statement, the case, the mode and the limits (in its own report script, beside its workflow files).
 """
 
 from __future__ import annotations

@@ -88,7 +88,7 @@ def sweep_label(ds: xr.Dataset, dim: str) -> str:
 
 
 def case_text(ds: xr.Dataset) -> str:
-    """The sweep value of a single case in words: ``collective pitch 6 deg``."""
+    """The sweep value of a single case in words: ``collective pitch 8 deg``."""
     for name in ("collective_pitch", "rotor_speed"):
         if name in ds.coords and ds[name].ndim == 0:
             return f"{name.replace('_', ' ')} {float(ds[name]):.3g} {unit(ds[name])}"

@@ -3,7 +3,7 @@
 :func:`mode_table` gives the frequency, decay rate and damping ratio of the poles of one mode per case and
 track label as an :class:`xarray.Dataset`; :func:`critical_table` the least damped structural pole of each
 system of one case; :func:`markdown_table` renders rows of cells.  A study's report arranges them
-(``workflows/sharpe/report.py``).
+(a study's own report script, beside its workflow files).
 """
 
 from __future__ import annotations
