@@ -285,3 +285,27 @@ def test_toy_study_has_the_third_party_figure(toy_study):
     ax = pole_frequencies_plot(res).axes[0]
     assert ax.get_ylabel() == "pole frequency (Hz)"
     assert len(ax.lines[0].get_xdata()) == int(np.isfinite(res["frequency"].values).sum())
+
+
+def test_trim_plots_draw_the_trim_results():
+    from rotorstab.post.plots import induced_velocity_plot, root_moments_plot
+
+    coll = np.array([0.0, 6.0, 12.0])
+    station = np.linspace(0.2, 0.9, 8)
+    trim = xr.Dataset(
+        {"root_flap_moment": (("collective_pitch",), [1.0, 5.0, 9.0], {"units": "N m"}),
+         "root_lag_moment": (("collective_pitch",), [0.5, 1.0, 2.0], {"units": "N m"}),
+         "induced_velocity": (("collective_pitch", "station"), np.outer(coll + 1.0, station), {"units": "m/s"}),
+         "case_status": (("collective_pitch",), np.array(["ok", "ok", "failed"]), {"units": "1"})},
+        coords={"collective_pitch": ("collective_pitch", coll, {"units": "degree"}),
+                "station": ("station", station, {"units": "m"})})
+    fig = root_moments_plot(trim)
+    assert [a.get_ylabel() for a in fig.axes] == ["flap moment (N m)", "lag moment (N m)"]  # no torsion in the data
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_xdata(), [0.0, 6.0])  # the failed case is left out
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(), [1.0, 5.0])
+    assert fig.axes[-1].get_xlabel() == "collective pitch (deg)"
+    fig = induced_velocity_plot(trim, 6.0, radius=1.0)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "r/R (1)" and ax.get_ylabel() == "induced velocity, positive down (m/s)"
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), 7.0 * station)
+    assert "collective pitch 6 deg" in ax.get_title()
