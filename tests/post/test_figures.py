@@ -1,8 +1,8 @@
-"""The study figures (rotorstab.post.figures): drawn from a run, skipped gracefully without their data.
+"""The study figures (rotorstab.post.figures, .plots, .poles): drawn from a run, skipped gracefully without their data.
 
 Physics references: the critical-pole and lag-pole selectors are checked on synthetic results
-whose answer is known by construction; the figures themselves are checked as files (valid PNG,
-reasonable size), since their content is the data they plot.
+whose answer is known by construction; the figures are checked for what they draw (axes labels,
+number of lines and points, data ranges against the dataset) and as files (valid PNG, reasonable size).
 """
 
 from __future__ import annotations
@@ -18,6 +18,8 @@ import rotorstab
 import xarray as xr
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.post import figures as fg
+from rotorstab.post import poles as pl
+from rotorstab.post.plots import lag_decay_plot, pole_map_plot, root_locus_plot, save_figure
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -74,18 +76,18 @@ def test_critical_pole_is_least_damped_structural_pole():
     # by construction the lag pole (decay 1.5 1/s) is the least damped non-aero pole; the aero pole
     # (decay 50) and flap (20) are not
     res = synthetic_results(np.array([1.0, 1.5, 2.0]))
-    case = fg.select_case(res, 1.2)  # closest case to 1.2 deg is 1 deg
+    case = pl.select_case(res, 1.2)  # closest case to 1.2 deg is 1 deg
     assert float(case["collective_pitch"]) == 1.0
-    crit = fg.critical_pole(case)
+    crit = pl.critical_pole(case)
     assert crit["label"] == "lag1_collective"
     assert crit["decay_rate"] == pytest.approx(1.5)
     assert crit["frequency"] == pytest.approx(25.0)
-    assert fg.critical_pole(case, "differential")["decay_rate"] == pytest.approx(1.6)
+    assert pl.critical_pole(case, "differential")["decay_rate"] == pytest.approx(1.6)
 
 
 def test_lag_poles_follow_the_labels():
     decay = np.array([0.5, 1.0, 3.0, 2.0])
-    series = fg.lag_poles(synthetic_results(decay))
+    series = pl.lag_poles(synthetic_results(decay))
     assert sorted(k for k in series if k != "sweep") == ["lag1_collective", "lag1_differential"]
     np.testing.assert_allclose(series["lag1_collective"]["decay_rate"], decay)
     np.testing.assert_allclose(series["lag1_differential"]["decay_rate"], decay + 0.1)
@@ -98,15 +100,15 @@ def test_failed_cases_are_left_out():
     res = synthetic_results(np.array([1.0, 2.0, 3.0]))
     res["case_status"] = (("collective_pitch",), np.array(["ok", "failed", "ok"]),
                           {"units": "1", "long_name": "status"})
-    assert list(fg.ok_cases(res)["collective_pitch"].values) == [0.0, 2.0]
-    assert float(fg.select_case(res, 1.0)["collective_pitch"]) in (0.0, 2.0)
+    assert list(pl.ok_cases(res)["collective_pitch"].values) == [0.0, 2.0]
+    assert float(pl.select_case(res, 1.0)["collective_pitch"]) in (0.0, 2.0)
 
 
 def test_synthetic_pole_figures(tmp_path):
     res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
-    check_png(fg.pole_map_figure(res, tmp_path / "p.png"))
-    check_png(fg.root_locus_figure(res, tmp_path / "r.png"))
-    check_png(fg.lag_decay_figure({"bem": res, "llfw": res}, tmp_path / "l.png"))
+    check_png(save_figure(pole_map_plot(res), tmp_path / "p.png"))
+    check_png(save_figure(root_locus_plot(res), tmp_path / "r.png"))
+    check_png(save_figure(lag_decay_plot({"bem": res, "llfw": res}), tmp_path / "l.png"))
 
 
 def test_missing_data_is_skipped_not_raised(tmp_path, caplog):
@@ -175,5 +177,135 @@ def test_sharpe_two_cases_all_figures(sharpe_two_cases):
                                               (10, "lag_decay")]}
     figs = {k: v for k, v in sharpe_two_cases.files.items() if k.startswith("fig")}
     assert set(figs) == names
+    # and the rma plugin's Bode plot, through the rotorstab_figures hook
+    assert sharpe_two_cases.files["rma_bode"].parent == sharpe_two_cases.directory / "figures"
     for path in figs.values():
         check_png(path, min_bytes=15_000)
+
+
+# --------------------------------------------------------------------------- what the plots draw
+
+def _offsets(ax) -> np.ndarray:
+    """All scatter points of an Axes, (n, 2)."""
+    parts = [c.get_offsets() for c in ax.collections if len(c.get_offsets())]
+    return np.concatenate(parts) if parts else np.zeros((0, 2))
+
+
+def test_pole_map_draws_the_poles_of_the_chosen_case():
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    fig = pole_map_plot(res, 6.0)
+    main, zoom = fig.axes[:2]
+    assert main.get_xlabel() == "real part of the eigenvalue, Re(lambda) (1/s)"
+    assert main.get_ylabel() == "frequency, Im(lambda)/2pi (Hz)"
+    assert "collective pitch 6 deg" in main.get_title()
+    # the abscissa spans the structural poles (-20 to 0 1/s): the aerodynamic pole (decay 50 1/s) of each system
+    # is off scale and counted
+    assert "(1 faster aerodynamic poles off scale, not shown)" in main.get_title()
+    pts = _offsets(main)
+    case = pl.select_case(res, 6.0)
+    inside = [(re, f) for s in pl.SYSTEMS if (p := pl.subsystem_poles(case, s)) is not None
+              for re, f in zip(p["real"], p["frequency"], strict=True) if re >= main.get_xlim()[0]]
+    assert len(pts) == len(inside)
+    assert pts[:, 0].min() >= main.get_xlim()[0] and pts[:, 0].max() <= main.get_xlim()[1]
+    np.testing.assert_allclose(sorted(pts[:, 1]), sorted(f for _, f in inside))
+    assert zoom.get_title() == "critical pole: lag1_collective"
+    crit = pl.critical_pole(case)
+    assert zoom.get_xlim()[0] < crit["real"] < zoom.get_xlim()[1]
+
+
+def test_root_locus_draws_every_structural_pole_of_the_sweep():
+    decay = np.linspace(0.5, 4.0, 5)
+    res = synthetic_results(decay, np.linspace(0.0, 12.0, 5))
+    fig = root_locus_plot(res)
+    ax = fig.axes[0]
+    pts = _offsets(ax)
+    # collective subsystem: flap1 and lag1 per case (aero1 is not structural)
+    assert len(pts) == 2 * 5
+    lag = pts[np.isclose(pts[:, 1], 25.0)]
+    np.testing.assert_allclose(sorted(lag[:, 0]), sorted(-decay))
+    # one grey track per mode label, plus the imaginary axis
+    assert len(ax.lines) == 2 + 1
+    assert fig.axes[1].get_ylabel() == "collective pitch (deg)"  # the colour bar: the sweep
+
+
+def test_lag_decay_plot_lines_match_the_poles():
+    decay = np.array([0.5, 1.0, 3.0, 2.0])
+    res = synthetic_results(decay)
+    fig = lag_decay_plot({"bem": res, "llfw": res})
+    ax_s, ax_z = fig.axes
+    assert ax_s.get_ylabel() == "lag decay rate sigma = -Re(lambda) (1/s)"
+    assert ax_z.get_ylabel() == "lag damping ratio (%)" and ax_z.get_xlabel() == "collective pitch (deg)"
+    data = [line for line in ax_s.lines if line.get_label().startswith(("bem", "llfw"))]
+    assert [line.get_label() for line in data] == ["bem: lag1_collective", "bem: lag1_differential",
+                                                   "llfw: lag1_collective", "llfw: lag1_differential"]
+    np.testing.assert_allclose(data[0].get_ydata(), decay)
+    np.testing.assert_allclose(data[1].get_ydata(), decay + 0.1)
+    zeta = [line for line in ax_z.lines if line.get_label() == "bem: lag1_collective"][0]
+    np.testing.assert_allclose(zeta.get_ydata(), 100 * decay / np.abs(-decay + 2j * np.pi * 25.0))
+
+
+def test_plots_draw_into_given_axes():
+    from rotorstab.post.plots import new_figure
+
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    fig = new_figure((10.0, 4.0))
+    left, right = fig.subplots(1, 2)
+    assert root_locus_plot(res, ax=left) is fig
+    assert lag_decay_plot(res, ax=[right, right]) is fig
+    assert len(_offsets(left)) == 10
+    with pytest.raises(ValueError, match="2 axes"):
+        lag_decay_plot(res, ax=left)
+
+
+def test_campbell_figure_without_modes_says_how_to_make_it():
+    with pytest.raises(LookupError, match="rotorstab modes WORKFLOW --study DIR"):
+        fg.campbell_figure(None)
+
+
+def test_toy_study_campbell_is_read_from_modes_nc(toy_study):
+    # reference: the study's modes.nc, which the engine wrote once; the figure draws its frequencies
+    from rotorstab.engine.results import open_dataset
+
+    modes = open_dataset(toy_study.files["modes"])
+    fig = fg.campbell_figure(modes)
+    ax = fig.axes[0]
+    mode_lines = [line for line in ax.lines if line.get_label() in [str(m) for m in modes["mode"].values]]
+    assert len(mode_lines) == modes.sizes["mode"]
+    np.testing.assert_allclose(mode_lines[0].get_ydata(), modes["frequency"].isel(mode=0).values)
+    assert ax.get_xlim()[1] == pytest.approx(float(modes["rotor_speed_rpm"].max()))
+
+
+def test_toy_study_has_the_third_party_figure(toy_study):
+    # the toy package's rotorstab_figures hook: one point per finite pole frequency of every case
+    from rotorstab.engine.results import open_dataset
+    from rotorstab_toy.figures import pole_frequencies_plot
+
+    assert (toy_study.directory / "figures" / "toy_pole_frequencies.png").exists()
+    res = open_dataset(toy_study.files["results"])
+    ax = pole_frequencies_plot(res).axes[0]
+    assert ax.get_ylabel() == "pole frequency (Hz)"
+    assert len(ax.lines[0].get_xdata()) == int(np.isfinite(res["frequency"].values).sum())
+
+
+def test_trim_plots_draw_the_trim_results():
+    from rotorstab.post.plots import induced_velocity_plot, root_moments_plot
+
+    coll = np.array([0.0, 6.0, 12.0])
+    station = np.linspace(0.2, 0.9, 8)
+    trim = xr.Dataset(
+        {"root_flap_moment": (("collective_pitch",), [1.0, 5.0, 9.0], {"units": "N m"}),
+         "root_lag_moment": (("collective_pitch",), [0.5, 1.0, 2.0], {"units": "N m"}),
+         "induced_velocity": (("collective_pitch", "station"), np.outer(coll + 1.0, station), {"units": "m/s"}),
+         "case_status": (("collective_pitch",), np.array(["ok", "ok", "failed"]), {"units": "1"})},
+        coords={"collective_pitch": ("collective_pitch", coll, {"units": "degree"}),
+                "station": ("station", station, {"units": "m"})})
+    fig = root_moments_plot(trim)
+    assert [a.get_ylabel() for a in fig.axes] == ["flap moment (N m)", "lag moment (N m)"]  # no torsion in the data
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_xdata(), [0.0, 6.0])  # the failed case is left out
+    np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(), [1.0, 5.0])
+    assert fig.axes[-1].get_xlabel() == "collective pitch (deg)"
+    fig = induced_velocity_plot(trim, 6.0, radius=1.0)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "r/R (1)" and ax.get_ylabel() == "induced velocity, positive down (m/s)"
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), 7.0 * station)
+    assert "collective pitch 6 deg" in ax.get_title()
