@@ -1,10 +1,14 @@
 """Shared fixtures.
 
 The engine is tested with the toy plugins of ``tests/third_party/rotorstab_toy``,
-a real third-party package: it is pip-installed once per test session into a
-private target directory (the user's environment is left alone) and found
-through its ``rotorstab.plugins`` entry point, in this process and in every
-subprocess and Dask worker (through ``PYTHONPATH``).
+a real third-party package: the :func:`toy_plugins` fixture pip-installs it
+once per test session into a private target directory (the user's environment
+is left alone), so that it is found through its ``rotorstab.plugins`` entry
+point, in this process and in every subprocess and Dask worker (through
+``PYTHONPATH``).  Only the tests that run the toy plugins request it (the test
+folders ``engine`` and ``post`` through their ``conftest.py``, single tests
+elsewhere), so that a run of, say, ``tests/core/test_coleman.py`` installs
+nothing.
 """
 
 from __future__ import annotations
@@ -29,9 +33,9 @@ def _install_toy(target: Path) -> None:
                     "--disable-pip-version-check", "--target", str(target), str(build)], check=True)
 
 
-@pytest.fixture(scope="session", autouse=True)
+@pytest.fixture(scope="session")
 def toy_plugins(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """Install the third-party toy plugin package and make it discoverable."""
+    """Install the third-party toy plugin package and make it discoverable (the target directory)."""
     target = tmp_path_factory.mktemp("site") / "site-packages"
     _install_toy(target)
     sys.path.insert(0, str(target))
@@ -46,7 +50,7 @@ def toy_plugins(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.fixture()
-def toy_workflow(tmp_path: Path) -> Path:
+def toy_workflow(tmp_path: Path, toy_plugins: Path) -> Path:
     """A copy of the toy workflow and rotor in a fresh directory."""
     for name in ("toy.yaml", "toy_rotor.yaml"):
         shutil.copy(WORKFLOWS / name, tmp_path / name)

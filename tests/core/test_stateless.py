@@ -75,6 +75,7 @@ def test_an_instance_with_a_history_is_checked_against_a_fresh_one():
     check_stateless(solver, rotor=rotor)  # the second time with the first check's history
 
 
+@pytest.mark.usefixtures("toy_plugins")
 def test_the_toy_plugins_are_stateless():
     # the third-party package of tests/third_party (installed by conftest.py): its own tests run
     # check_plugin, which includes check_stateless (tests/engine/test_registry.py runs them)

@@ -29,6 +29,7 @@ def _study(tmp_path: Path, identifier: str, stability: str, name: str):
 
 
 @pytest.mark.slow
+@pytest.mark.usefixtures("toy_plugins")
 def test_toy_study_matches_independent_identifier(tmp_path: Path) -> None:
     ours = _study(tmp_path, "{plugin: rma, duration: 4.0, frequency_max: 30.0}", "{plugin: eigen}", "rma")
     ref = _study(tmp_path, "{plugin: least_squares, duration: 0.5}", "{plugin: direct_eigen}", "ref")
