@@ -4,7 +4,14 @@ A plugin is a class deriving from one of :class:`AerodynamicFidelity`,
 :class:`StructuralSolver`, :class:`Identifier` or :class:`StabilityMethod`.
 It declares ``name``, ``version`` and an ``options_schema`` (a JSON Schema for
 the ``options`` mapping a workflow gives it) and is constructed as
-``Plugin(**options)``.  Plugins reach the engine through the pluggy hooks in
+``Plugin(**options)``; the schema's defaults are filled in by
+:class:`Plugin` itself (:meth:`Plugin.defaults`), so that a plugin built
+directly and one built by the engine's registry see the same ``options``.
+Besides the outputs every plugin of a role must write, a role lists the
+optional outputs the figures and the report read by name when present
+(:attr:`Identifier.optional_outputs`, :attr:`StabilityMethod.optional_outputs`):
+a plugin need not write them, but one that writes a variable of such a name
+writes it as declared (dims, units, meaning).  Plugins reach the engine through the pluggy hooks in
 :mod:`rotorstab.hookspecs`; what they exchange are the plain objects of
 :mod:`rotorstab.kinematics` and documented :class:`xarray.Dataset` objects,
 never one another's classes.  :mod:`rotorstab.testing` checks the contracts.
@@ -17,6 +24,7 @@ shares them.
 from __future__ import annotations
 
 import abc
+from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
@@ -27,6 +35,7 @@ from rotorstab.rotor import Rotor
 
 __all__ = [
     "ROLES",
+    "OptionalOutput",
     "Plugin",
     "AerodynamicFidelity",
     "AeroSimulation",
@@ -34,6 +43,27 @@ __all__ = [
     "Identifier",
     "StabilityMethod",
 ]
+
+
+@dataclass(frozen=True)
+class OptionalOutput:
+    """An output variable a role's plugin may write; if it does, it writes it like this.
+
+    Attributes
+    ----------
+    dims : tuple of str
+        The variable's dimensions in the plugin's dataset of one case, in any
+        order (the engine adds the sweep dimension when it assembles a study).
+    units : str
+        Its ``units`` attribute (``"force"``: the units of the generalised
+        forces the identifier was given, N m for the built-in structures).
+    meaning : str
+        What it is, and who reads it.
+    """
+
+    dims: tuple[str, ...]
+    units: str
+    meaning: str
 
 
 class Plugin(abc.ABC):
@@ -48,17 +78,45 @@ class Plugin(abc.ABC):
     version : str
         The plugin's version; part of every cache key of its steps.
     options_schema : dict
-        JSON Schema of the keyword options.  Defaults given here are applied
-        by the engine before construction, so ``self.options`` is complete.
+        JSON Schema of the keyword options.  Its defaults are applied by the
+        engine before construction and by ``Plugin.__init__`` for a plugin
+        built directly, so ``self.options`` is complete either way.
+    optional_outputs : dict of str to OptionalOutput
+        Variables the role's plugins may write beyond the required ones, by
+        name (see the role classes); empty for roles without such outputs.
     """
 
     name: ClassVar[str]
     role: ClassVar[str]
     version: ClassVar[str] = "0"
     options_schema: ClassVar[dict[str, Any]] = {"type": "object", "additionalProperties": False}
+    optional_outputs: ClassVar[dict[str, OptionalOutput]] = {}
 
     def __init__(self, **options: Any) -> None:
-        self.options: dict[str, Any] = dict(options)
+        """Keep ``options`` completed with the schema's defaults.
+
+        The options come in the order of the schema's properties (then any
+        others): the order the built-in plugins always had, so that nothing
+        keyed by the options changes with the order of the keywords.
+        """
+        from rotorstab.engine.schema import apply_defaults
+
+        merged = {**self.defaults(), **options}
+        self.options: dict[str, Any] = apply_defaults(self.options_schema, merged)
+
+    @classmethod
+    def defaults(cls) -> dict[str, Any]:
+        """The options of an empty options mapping: every ``default`` of ``options_schema`` (nested too).
+
+        Returns
+        -------
+        dict
+            Option name -> default, in the schema's order (deep copies: a
+            plugin may change its options without changing the schema).
+        """
+        from rotorstab.engine.schema import apply_defaults
+
+        return apply_defaults(cls.options_schema, {})
 
     def __repr__(self) -> str:
         return f"<{self.role} plugin {self.name!r} v{self.version} {self.options}>"
@@ -171,10 +229,69 @@ class StructuralSolver(Plugin):
         """
 
 
+def _validation_outputs() -> dict[str, OptionalOutput]:
+    run_time = ("validation_run", "validation_time")
+    return {
+        "integral_coherence": OptionalOutput(
+            ("output", "coordinate"), "Hz",
+            "integral coherence of each element over the fit band, Eq. (12) (units 1 when normalised by the "
+            "band width); Fig. 5, Fig. 6 and the report's block-diagonal finding"),
+        "validation_input": OptionalOutput(
+            (*run_time, "coordinate"), "1", "input q_M of the validation runs (not used in the fit); Fig. 7"),
+        "validation_force": OptionalOutput(
+            (*run_time, "output"), "force",
+            "generalised forces of the validation runs from the aerodynamic solver; Fig. 7"),
+        "validation_force_rma": OptionalOutput(
+            (*run_time, "output"), "force",
+            "generalised forces of the validation runs predicted by the identified model; Fig. 7"),
+        "validation_error": OptionalOutput(
+            ("validation_run", "output"), "1", "RMS(f_model - f) / RMS(f) of each validation run and output; Fig. 7"),
+        "validation_error_overall": OptionalOutput(
+            (), "1", "normalised RMS validation error of all outputs; the report's lag and identification tables"),
+        "validation_error_nonparametric": OptionalOutput(
+            (), "1", "validation error of the measured H itself (the model-free floor); the identification table"),
+        "lag_pole_real": OptionalOutput(
+            ("lag",), "1/s", "real part of the poles of the hidden-state matrix A; the identification table "
+                             "counts the aerodynamic states by its finite values"),
+        "lag_pole_imag": OptionalOutput(("lag",), "1/s", "imaginary part of the poles of A"),
+    }
+
+
+def _pole_outputs() -> dict[str, OptionalOutput]:
+    # the subsystems use the names of the complete system with a prefix, each on its own pole dim
+    systems = {"structural": "the structure alone (no aerodynamics), M q'' + C q' + K q = 0",
+               "collective": "the collective subsystem (coordinates ending in _collective)",
+               "differential": "the differential subsystem (coordinates ending in _differential)"}
+    variables = {"eigenvalue_real": ("1/s", "real part of the eigenvalue"),
+                 "eigenvalue_imag": ("1/s", "imaginary part of the eigenvalue"),
+                 "decay_rate": ("1/s", "decay rate -Re(lambda)"),
+                 "damping_ratio": ("1", "damping ratio -Re(lambda)/|lambda|"),
+                 "frequency": ("Hz", "frequency Im(lambda)/2 pi"),
+                 "mode_label": ("1", "mode label (str)")}
+    out = {f"{system}_{name}": OptionalOutput((f"{system}_pole",), units, f"{meaning} of {what}; Figs. 8, 10, 11 "
+                                              "and the report's coincidence finding")
+           for system, what in systems.items() for name, (units, meaning) in variables.items()}
+    out["track_label"] = OptionalOutput(
+        ("pole",), "1", "label of the mode followed along the sweep (written by track()); the lag-pole series of "
+                        "Figs. 9-10 and the report take it instead of mode_label when present")
+    return out
+
+
 class Identifier(Plugin):
-    """Identifier: excitation design, and time records -> H(jw), coherence, RMA."""
+    """Identifier: excitation design, and time records -> H(jw), coherence, RMA.
+
+    Class attributes
+    ----------------
+    optional_outputs : dict of str to OptionalOutput
+        The variables of :meth:`identify`'s dataset that the figures and the
+        report read when present: ``integral_coherence``, the validation
+        records and errors (``validation_*``, on the dims ``validation_run``
+        and ``validation_time``) and the RMA's poles ``lag_pole_real``,
+        ``lag_pole_imag``.  See ``docs/plugins.md``.
+    """
 
     role: ClassVar[str] = "identifier"
+    optional_outputs: ClassVar[dict[str, OptionalOutput]] = _validation_outputs()
 
     @abc.abstractmethod
     def design(self, coordinates: list[str], time_step: float, condition: OperatingCondition) -> xr.Dataset:
@@ -207,9 +324,20 @@ class Identifier(Plugin):
 
 
 class StabilityMethod(Plugin):
-    """Stability method: assembled aeroelastic model -> poles."""
+    """Stability method: assembled aeroelastic model -> poles.
+
+    Class attributes
+    ----------------
+    optional_outputs : dict of str to OptionalOutput
+        The variables the figures and the report read when present: the poles
+        of the ``structural``, ``collective`` and ``differential`` systems
+        (the complete system's names with the prefix ``structural_`` etc., on
+        the dims ``structural_pole`` etc.) from :meth:`poles`, and
+        ``track_label`` (pole) from :meth:`track`.  See ``docs/plugins.md``.
+    """
 
     role: ClassVar[str] = "stability"
+    optional_outputs: ClassVar[dict[str, OptionalOutput]] = _pole_outputs()
 
     @abc.abstractmethod
     def poles(self, structure: xr.Dataset, aerodynamics: xr.Dataset) -> xr.Dataset:

@@ -51,10 +51,6 @@ OPTIONS_SCHEMA: dict[str, Any] = {
 }
 
 
-def _defaults(schema: dict[str, Any]) -> dict[str, Any]:
-    return {k: v["default"] for k, v in schema["properties"].items() if "default" in v}
-
-
 def _var(dims: tuple[str, ...], values: Any, units: str, long_name: str) -> tuple:
     return (dims, np.asarray(values), {"units": units, "long_name": long_name})
 
@@ -74,7 +70,7 @@ class BEMAerodynamics(AerodynamicFidelity):
         unknown = set(options) - set(OPTIONS_SCHEMA["properties"])
         if unknown:
             raise TypeError(f"unknown bem option(s) {sorted(unknown)}")
-        super().__init__(**{**_defaults(OPTIONS_SCHEMA), **options})
+        super().__init__(**options)  # the schema's defaults are filled in by Plugin
 
     # -- stations -------------------------------------------------------------
     def _geometry(self, rotor: Rotor, condition: OperatingCondition) -> BladeGeometry:

@@ -182,9 +182,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     }
 
     def __init__(self, **options: Any) -> None:
-        full = {k: v["default"] for k, v in _OPTIONS.items()}
-        full.update(options)
-        super().__init__(**full)
+        super().__init__(**options)  # the schema's defaults are filled in by Plugin
         # Memos of pure functions of their keys (rotor, polar, condition, options, deformation, time step):
         # a result never depends on which steps this instance ran before (tests/core/test_stateless.py).
         self._marched: Memo[str, _SteadyState] = Memo(_KEEP_MARCHED)

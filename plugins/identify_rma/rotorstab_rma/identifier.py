@@ -136,10 +136,7 @@ class RMAIdentifier(Identifier):
     options_schema: ClassVar[dict[str, Any]] = OPTIONS_SCHEMA
 
     def __init__(self, **options: Any) -> None:
-        # the engine applies the schema defaults; direct construction (tests) gets them here too
-        full = {k: v["default"] for k, v in OPTIONS_SCHEMA["properties"].items()}
-        full.update(options)
-        super().__init__(**full)
+        super().__init__(**options)  # the schema's defaults are filled in by Plugin
         unknown = set(options) - set(OPTIONS_SCHEMA["properties"])
         if unknown:
             raise TypeError(f"unknown rma identifier options: {sorted(unknown)}")

@@ -218,12 +218,10 @@ class EigenStability(StabilityMethod):
     options_schema: ClassVar[dict[str, Any]] = OPTIONS_SCHEMA
 
     def __init__(self, **options: Any) -> None:
-        full = {k: v["default"] for k, v in OPTIONS_SCHEMA["properties"].items()}
-        full.update(options)
         unknown = set(options) - set(OPTIONS_SCHEMA["properties"])
         if unknown:
             raise TypeError(f"unknown eigen stability options: {sorted(unknown)}")
-        super().__init__(**full)
+        super().__init__(**options)  # the schema's defaults are filled in by Plugin
 
     @staticmethod
     def _aero_matrices(aerodynamics: xr.Dataset | None, coords: list[str]) -> dict[str, np.ndarray] | None:

@@ -59,8 +59,7 @@ class TimoshenkoStructure(StructuralSolver):
     }
 
     def __init__(self, **options: Any) -> None:
-        defaults = {k: v["default"] for k, v in self.options_schema["properties"].items()}
-        super().__init__(**{**defaults, **options})
+        super().__init__(**options)  # the schema's defaults are filled in by Plugin
         # Memos of pure functions of their keys (no Newton warm start is kept: a start from the
         # previous call's equilibrium changed the result by ~1e-9 with what the worker ran before).
         self._models: Memo[str, BladeModel] = Memo(32)
