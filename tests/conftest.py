@@ -5,10 +5,9 @@ a real third-party package: the :func:`toy_plugins` fixture pip-installs it
 once per test session into a private target directory (the user's environment
 is left alone), so that it is found through its ``rotorstab.plugins`` entry
 point, in this process and in every subprocess and Dask worker (through
-``PYTHONPATH``).  Only the tests that run the toy plugins request it (the test
-folders ``engine`` and ``post`` through their ``conftest.py``, single tests
-elsewhere), so that a run of, say, ``tests/core/test_coleman.py`` installs
-nothing.
+``PYTHONPATH``).  Only the tests that run the toy plugins get it: every test
+of the folders in :data:`TOY_FOLDERS`, and elsewhere the tests that request
+it, so that a run of, say, ``tests/core/test_coleman.py`` installs nothing.
 """
 
 from __future__ import annotations
@@ -24,6 +23,8 @@ import pytest
 TESTS = Path(__file__).resolve().parent
 TOY = TESTS / "third_party" / "rotorstab_toy"
 WORKFLOWS = TESTS / "workflows"
+#: test folders whose tests run the toy plugins (engine runs, their figures and reports)
+TOY_FOLDERS = frozenset({"engine", "post"})
 
 
 def _install_toy(target: Path) -> None:
@@ -47,6 +48,18 @@ def toy_plugins(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
     get_registry(refresh=True)
     yield target
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _toy_plugins_in_toy_folders(request: pytest.FixtureRequest) -> None:
+    """The toy plugins for every test of a folder in TOY_FOLDERS.
+
+    Module scope: set up before the module-scoped studies of those folders
+    that run the toy workflow.  (Not a conftest.py per folder: the tests
+    import this module as ``conftest``.)
+    """
+    if Path(str(request.path)).parent.name in TOY_FOLDERS:
+        request.getfixturevalue("toy_plugins")
 
 
 @pytest.fixture()

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor
+from rotorstab.testing import parametrize_with_checks
 from rotorstab_bem.plugin import BEMAerodynamics
 
 LIFT_SLOPE = 2.0 * np.pi
@@ -150,11 +151,10 @@ def test_registered_through_entry_point_and_options_schema():
         BEMAerodynamics(no_such_option=1)
 
 
-def test_conformance_kit():
-    from rotorstab.testing import check_plugin
-
-    # The core's contract checks for an aerodynamic fidelity (stations, dataset, steady simulation).
-    check_plugin(BEMAerodynamics)
+@parametrize_with_checks([BEMAerodynamics])
+def test_conformance_kit(plugin, check):
+    # The core's contract checks for an aerodynamic fidelity (stations, dataset, steady simulation), one test each.
+    check()
 
 
 def test_section_kinematics_in_hover():

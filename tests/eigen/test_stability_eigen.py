@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from rotorstab.testing import parametrize_with_checks
 from rotorstab_eigen.eigenproblem import state_matrix
 from rotorstab_eigen.mac import mac_matrix
 from rotorstab_eigen.method import EigenStability
@@ -256,3 +257,10 @@ def test_tracking_refuses_a_pairing_of_different_shapes() -> None:
     # reference: cost 1 - MAC + w |dlambda|/|lambda| = 1 > 0.5 for orthogonal shapes
     assert match_poles(lam, phi_prev, lam, phi_new, 0.1, 0.5)[0] == -1
     assert match_poles(lam, phi_prev, lam, phi_new, 0.1)[0] == 0  # without a limit the assignment pairs them
+
+
+@parametrize_with_checks([EigenStability])
+def test_eigen_conforms(plugin, check) -> None:
+    # the core's role checks, one test each: Eq. (11) poles against an independently assembled state matrix,
+    # the declared dims of the structural and collective poles and of track_label, statelessness
+    check()

@@ -108,4 +108,15 @@ def test_third_party_package_passes_the_conformance_kit():
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", str(TOY_TESTS)],
                           capture_output=True, text=True, cwd=TOY_TESTS.parent.parent)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert "4 passed" in proc.stdout
+    # one test per check of the kit (parametrize_with_checks), the four check_plugin tests and the
+    # test of the identifier's optional output
+    from rotorstab.testing import example_rotor, plugin_checks
+    from rotorstab_toy.aero import StripTheory
+    from rotorstab_toy.identifier import LeastSquares
+    from rotorstab_toy.stability import DirectEigen
+    from rotorstab_toy.structure import RigidHinge
+
+    rotor = example_rotor({"mass_per_length": 0.6, "flap_stiffness": 100.0, "lag_stiffness": 4000.0})
+    n_checks = sum(len(list(plugin_checks(cls, rotor=rotor))) for cls in (StripTheory, RigidHinge, LeastSquares,
+                                                                         DirectEigen))
+    assert f"{n_checks + 4 + 1} passed" in proc.stdout

@@ -29,7 +29,7 @@ def hover():
     plugin = LiftingLineFreeWake(**HOVER)
     n = HOVER["n_panels"]
     ds = plugin.steady(rotor, cond, SectionMotion.zeros(2, n))
-    state = plugin._marched.values()[0]  # the marched wake of the undeformed blade
+    state = plugin._states.marched.values()[0]  # the marched wake of the undeformed blade
     return plugin, rotor, cond, ds, state
 
 

@@ -108,7 +108,7 @@ def test_shared_twin_replays_exactly(marched):
     first, _ = run(grid)
     replayed, forces = run(grid)
     assert replayed.reference is first.reference  # shared, not marched again
-    plugin._twins.clear()
+    plugin._states.twins.clear()
     fresh, forces_fresh = run(grid)
     assert fresh.reference is not first.reference
     for a, b in zip(forces, forces_fresh, strict=True):
@@ -121,7 +121,7 @@ def test_shared_twin_replays_exactly(marched):
     run(grid)
     half = [0.5 * k * dt for k in range(1, 4)]
     other, forces_half = run(half)
-    plugin._twins.clear()
+    plugin._states.twins.clear()
     _, forces_half_fresh = run(half)
     for a, b in zip(forces_half, forces_half_fresh, strict=True):
         np.testing.assert_array_equal(a, b)

@@ -8,7 +8,9 @@ import xarray as xr
 from rotorstab import OperatingCondition
 from rotorstab.engine.registry import get_registry
 from rotorstab.engine.results import check_attrs, open_dataset, write_dataset
-from rotorstab.testing import check_plugin
+from rotorstab.testing import parametrize_with_checks
+from rotorstab_eigen.method import EigenStability
+from rotorstab_rma.identifier import RMAIdentifier
 from scipy import signal
 
 
@@ -20,11 +22,19 @@ def test_registered_and_contract(role: str, name: str) -> None:
     assert schema["additionalProperties"] is False
     for key, prop in schema["properties"].items():
         assert "default" in prop and "description" in prop, key
-    # the core's role checks: a static system f = K q recovered (identifier); Eq. (11) poles vs
-    # an independently assembled state matrix (stability method)
-    check_plugin(info.cls)
+    # the class the registry finds is the one the core's role checks run on (test_rma_conforms)
+    assert info.cls is {"rma": RMAIdentifier, "eigen": EigenStability}[name]
     plugin = reg.create(role, name, {})
     assert plugin.options == {k: v["default"] for k, v in schema["properties"].items()}
+    # built directly, it has the same options: the defaults come from the schema alone
+    assert info.cls().options == plugin.options
+
+
+@parametrize_with_checks([RMAIdentifier])
+def test_rma_conforms(plugin, check) -> None:
+    # the core's role checks, one test each: a static system f = K q recovered, the declared dims of the
+    # optional outputs (integral coherence, validation records), statelessness
+    check()
 
 
 def test_outputs_round_trip_netcdf(tmp_path) -> None:

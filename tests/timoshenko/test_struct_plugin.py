@@ -12,7 +12,7 @@ import yaml
 from rotorstab import OperatingCondition, SectionLoads
 from rotorstab.engine.registry import get_registry
 from rotorstab.rotor import Rotor
-from rotorstab.testing import check_plugin
+from rotorstab.testing import parametrize_with_checks
 from rotorstab_timoshenko.plugin import TimoshenkoStructure
 
 SHARPE = Path(__file__).resolve().parents[2] / "workflows" / "rotors" / "sharpe.yaml"
@@ -33,9 +33,9 @@ def _hover_loads(stations: np.ndarray, scale: float = 1.0) -> SectionLoads:
     return SectionLoads(force, moment)
 
 
-def test_conformance_kit_on_the_sharpe_rotor():
-    rotor = Rotor.from_dict(yaml.safe_load(SHARPE.read_text()))
-    check_plugin(TimoshenkoStructure, rotor=rotor)
+@parametrize_with_checks([(TimoshenkoStructure, {"rotor": Rotor.from_dict(yaml.safe_load(SHARPE.read_text()))})])
+def test_conformance_kit_on_the_sharpe_rotor(plugin, check):
+    check()
 
 
 def test_registered_through_the_entry_point():

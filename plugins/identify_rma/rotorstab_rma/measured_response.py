@@ -1,0 +1,149 @@
+"""Identification stage 1: the measured frequency response of the records, on the fit band.
+
+From the prescribed inputs and the perturbation generalised forces: H1 and
+the coherence of every element (Welch cross-spectra of the chirps, or the
+interleaved lines of the multisine), then the fit band, the weights of the
+fit and the Laplace variable of its frequencies.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from .excitation_design import zipper_lines
+from .frequency_response import h1_columns, h1_lines, transient_columns
+
+__all__ = ["perturbation_forces", "measured_response", "FitBand", "fit_band", "in_band"]
+
+
+def perturbation_forces(inputs: xr.Dataset, forces: xr.Dataset) -> np.ndarray:
+    """The forces (run, time, output) of the records less their trim value, checked against the design.
+
+    Raises
+    ------
+    ValueError
+        If the records do not have the design's (run, time) shape, or a run holds non-finite forces
+        (the aerodynamic simulation diverged).
+    """
+    force = forces["force"].transpose("run", "time", "output").values
+    if force.shape[:2] != inputs["q"].shape[:2]:
+        raise ValueError(f"forces have (run, time) = {force.shape[:2]}, the design {inputs['q'].shape[:2]}")
+    bad = ~np.isfinite(force).all(axis=(1, 2))
+    if bad.any():
+        raise ValueError(f"non-finite generalised forces in run(s) {np.flatnonzero(bad).tolist()}: "
+                         "the aerodynamic simulation diverged")
+    # the records are perturbations about the trim: remove the trim value of each run
+    return force - force[:, :1, :]
+
+
+def measured_response(inputs: xr.Dataset, force: np.ndarray, purpose: str, o: dict[str, Any]
+                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """H1 and coherence of the runs of one ``purpose`` (``fit`` or ``linearity``).
+
+    Parameters
+    ----------
+    inputs : xarray.Dataset
+        The design (``q`` (run, time, coordinate), run coordinates ``purpose``, ``excited``).
+    force : ndarray (run, time, output)
+        Perturbation generalised forces (force units).
+    purpose : str
+        Which runs: each coordinate's first run of this purpose (one multisine run for ``fit``).
+    o : dict
+        The identifier's options.
+
+    Returns
+    -------
+    f : ndarray (frequency,)
+        Frequencies (Hz).
+    h : ndarray (frequency, output, coordinate), complex
+        H1 estimate (force units per unit coordinate).
+    coh : ndarray (frequency, output, coordinate)
+        Ordinary coherence (1).
+    mask : ndarray of bool, like ``h``
+        Where the estimate exists (the multisine excites each coordinate on its own lines).
+    """
+    time = inputs["time"].values
+    dt = float(time[1] - time[0])
+    fs = 1.0 / dt
+    coords = [str(c) for c in inputs["coordinate"].values]
+    purposes = [str(p) for p in inputs["purpose"].values]
+    excited = [str(e) for e in inputs["excited"].values]
+    nperseg = int(round(o["segment_duration"] / dt))
+    if o["excitation"] == "multisine" and purpose == "fit":
+        r = purposes.index("fit")
+        period = nperseg
+        lines = zipper_lines(len(coords), period * dt, o["frequency_min"], o["frequency_max"])
+        f, h, coh, mask = h1_lines(inputs["q"].values[r], force[r], fs, period, 1, lines)
+        return f, h, coh, mask
+    x, y = [], []
+    for c in coords:
+        idx = [k for k in range(len(purposes)) if purposes[k] == purpose and excited[k] == c]
+        if not idx:
+            raise ValueError(f"no {purpose!r} run excites coordinate {c!r}")
+        k = idx[0]
+        x.append(inputs["q"].values[k, :, coords.index(c)])
+        y.append(force[k])
+    noverlap = int(round(o["segment_overlap"] * nperseg))
+    x, y = np.array(x), np.array(y)
+    if o["pad_records"]:
+        # before the run the system rests at the trim, after it the tapered input is zero:
+        # zeros extend the records so that the first and last instants are windowed like the others
+        x = np.pad(x, ((0, 0), (nperseg, nperseg)))
+        y = np.pad(y, ((0, 0), (nperseg, nperseg), (0, 0)))
+    f, h, coh = h1_columns(x, y, fs, nperseg, noverlap, o["window"])
+    if o["estimator"] == "transient":
+        h = transient_columns(x, y, fs, f)
+    return f, h, coh, np.ones(h.shape, bool)
+
+
+def in_band(f: np.ndarray, lo: float, hi: float) -> np.ndarray:
+    """The frequencies of the fit band [lo, hi] (Hz), zero excluded (a tolerance of 1e-9 Hz at the ends)."""
+    return (f >= lo - 1e-9) & (f <= hi + 1e-9) & (f > 0.0)
+
+
+@dataclass(frozen=True)
+class FitBand:
+    """The measured response on the fit band and the weights of the fit.
+
+    Attributes
+    ----------
+    f : ndarray (frequency,)
+        Frequencies of the band (Hz).
+    h, coh, mask : ndarray (frequency, output, coordinate)
+        H1 (complex, force units), coherence (1) and where H1 exists, on the band.
+    weight : ndarray (frequency, output, coordinate)
+        Weight of the squared fit error (1 with ``weighting: uniform`` before element scaling).
+    s : ndarray (frequency,), complex
+        Laplace variable 2 pi j f (1/s).
+    lo, hi : float
+        The band's ends (Hz).
+    """
+
+    f: np.ndarray
+    h: np.ndarray
+    coh: np.ndarray
+    mask: np.ndarray
+    weight: np.ndarray
+    s: np.ndarray
+    lo: float
+    hi: float
+
+
+def fit_band(inputs: xr.Dataset, force: np.ndarray, o: dict[str, Any]) -> FitBand:
+    """The fit runs' response on the band ``fit_frequency_min..max`` (0: the excited band), weighted."""
+    f, h, coh, mask = measured_response(inputs, force, "fit", o)
+    lo = o["fit_frequency_min"] or o["frequency_min"]
+    hi = o["fit_frequency_max"] or o["frequency_max"]
+    band = in_band(f, lo, hi)
+    f, h, coh, mask = f[band], h[band], coh[band], mask[band]
+    s = 2j * np.pi * f
+    weight = (coh if o["weighting"] == "coherence" else np.ones(h.shape)) * mask
+    if o["element_scaling"] == "rms":
+        ms = np.sum(weight * np.abs(h) ** 2, axis=0) / np.maximum(np.sum(weight, axis=0), 1e-300)
+        floor = 1e-6 * ms.max() if ms.size and ms.max() > 0 else 1.0
+        weight = weight / np.maximum(ms, floor)
+    return FitBand(f=f, h=h, coh=coh, mask=mask, weight=weight, s=s, lo=lo, hi=hi)
