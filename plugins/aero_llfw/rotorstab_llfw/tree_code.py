@@ -35,6 +35,39 @@ __all__ = ["TreeSummation", "build_tree", "tree_velocity"]
 
 
 @numba.njit(cache=True)
+def _partition_octants(pos, perm, tmp, s0, c, centre):  # pragma: no cover
+    """Reorder ``perm[s0:s0 + c]`` by octant about ``centre`` (stable); the count and offset of each octant.
+
+    Octant ``o`` has bit 0 set above the centre in x, bit 1 in y, bit 2 in z;
+    ``tmp`` is scratch of ``perm``'s length.
+    """
+    octs = np.empty(c, np.int64)
+    cnt = np.zeros(8, np.int64)
+    for k in range(c):
+        p = perm[s0 + k]
+        o = 0
+        if pos[p, 0] > centre[0]:
+            o += 1
+        if pos[p, 1] > centre[1]:
+            o += 2
+        if pos[p, 2] > centre[2]:
+            o += 4
+        octs[k] = o
+        cnt[o] += 1
+    offs = np.zeros(9, np.int64)
+    for o in range(8):
+        offs[o + 1] = offs[o] + cnt[o]
+    fill = offs[:8].copy()
+    for k in range(c):
+        o = octs[k]
+        tmp[s0 + fill[o]] = perm[s0 + k]
+        fill[o] += 1
+    for k in range(c):
+        perm[s0 + k] = tmp[s0 + k]
+    return cnt, offs
+
+
+@numba.njit(cache=True)
 def build_tree(pos, leaf_size):  # pragma: no cover
     """Octree over ``pos`` (n, 3): returns (perm, node arrays...)."""
     n = pos.shape[0]
@@ -67,30 +100,7 @@ def build_tree(pos, leaf_size):  # pragma: no cover
         if count[nd] <= leaf_size or depth[nd] >= 40:
             continue
         s0 = start[nd]
-        c = count[nd]
-        octs = np.empty(c, np.int64)
-        cnt = np.zeros(8, np.int64)
-        for k in range(c):
-            p = perm[s0 + k]
-            o = 0
-            if pos[p, 0] > centre[nd, 0]:
-                o += 1
-            if pos[p, 1] > centre[nd, 1]:
-                o += 2
-            if pos[p, 2] > centre[nd, 2]:
-                o += 4
-            octs[k] = o
-            cnt[o] += 1
-        offs = np.zeros(9, np.int64)
-        for o in range(8):
-            offs[o + 1] = offs[o] + cnt[o]
-        fill = offs[:8].copy()
-        for k in range(c):
-            o = octs[k]
-            tmp[s0 + fill[o]] = perm[s0 + k]
-            fill[o] += 1
-        for k in range(c):
-            perm[s0 + k] = tmp[s0 + k]
+        cnt, offs = _partition_octants(pos, perm, tmp, s0, count[nd], centre[nd])
         for o in range(8):
             if cnt[o] == 0:
                 continue

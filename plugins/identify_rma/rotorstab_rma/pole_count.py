@@ -93,28 +93,45 @@ def select_pole_count(
         model = fit(int(n_poles))
         fe, ve = errors(model)
         return model, int(n_poles), [(int(n_poles), fe, ve)]
-    history: list[tuple[int, float, float]] = []
     if criterion == "validation" and validation is not None:
-        fits: list[tuple[int, float, object]] = []
-        for n in range(0, int(max_poles) + 1):
-            try:
-                model = fit(n)
-            except np.linalg.LinAlgError:
-                continue
-            fe, ve = errors(model)
-            history.append((n, fe, ve))
-            fits.append((n, ve, model))
-        if not fits:
-            raise RuntimeError("no rational approximation could be fitted")
-        best = min(v for _, v, _ in fits)
-        limit = (1.0 + float(validation_tolerance)) * best
-        for n, ve, model in fits:
-            if ve <= limit:
-                return model, n, history
-        raise RuntimeError("no rational approximation has a finite validation error")  # pragma: no cover
+        return _by_validation(fit, errors, int(max_poles), float(validation_tolerance))
+    return _by_fit_error(fit, errors, float(error_target), int(max_poles))
+
+
+Errors = Callable[[object], tuple[float, float]]
+History = list[tuple[int, float, float]]
+
+
+def _by_validation(fit: Callable[[int], object], errors: Errors, max_poles: int, tolerance: float
+                   ) -> tuple[object, int, History]:
+    """Every count 0..max_poles; the smallest whose validation error is within ``tolerance`` of the smallest."""
+    history: History = []
+    fits: list[tuple[int, float, object]] = []
+    for n in range(0, max_poles + 1):
+        try:
+            model = fit(n)
+        except np.linalg.LinAlgError:
+            continue
+        fe, ve = errors(model)
+        history.append((n, fe, ve))
+        fits.append((n, ve, model))
+    if not fits:
+        raise RuntimeError("no rational approximation could be fitted")
+    best = min(v for _, v, _ in fits)
+    limit = (1.0 + tolerance) * best
+    for n, ve, model in fits:
+        if ve <= limit:
+            return model, n, history
+    raise RuntimeError("no rational approximation has a finite validation error")  # pragma: no cover
+
+
+def _by_fit_error(fit: Callable[[int], object], errors: Errors, error_target: float, max_poles: int
+                  ) -> tuple[object, int, History]:
+    """The smallest count meeting ``error_target``, refined while a pole halves the error; else the best."""
+    history: History = []
     best_f: tuple[float, int, object] | None = None
     chosen: tuple[float, int, object] | None = None
-    for n in range(0, int(max_poles) + 1):
+    for n in range(0, max_poles + 1):
         try:
             model = fit(n)
         except np.linalg.LinAlgError:

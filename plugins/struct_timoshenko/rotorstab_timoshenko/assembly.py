@@ -40,6 +40,8 @@ from .section import section_properties
 __all__ = ["BladeModel"]
 
 _N_GAUSS = 5  # exact for the degree-6 mass integrand of the cubic fields (+ smooth tables)
+#: the rotating inertia matrices accumulated over the blade (rotating_terms)
+_INERTIA_TERMS = ("mass", "coriolis", "spin", "rotation")
 
 
 def _block(r: np.ndarray, n: int) -> np.ndarray:
@@ -115,29 +117,56 @@ class BladeModel:
 
     # -- assembly --------------------------------------------------------------
     def _build(self) -> None:
-        rotor, st = self.rotor, self.rotor.structure
-        n_el, ndof = self.n_elements, self.n_dof_full
-        radius = rotor.radius
-        k_el = np.zeros((ndof, ndof))
-        names = ("mass", "coriolis", "spin", "rotation")
-        acc = {k: np.zeros((ndof, ndof)) for k in names}
-        kg = np.zeros((ndof, ndof))
-        fc = np.zeros(ndof)
+        """Elastic and geometric stiffness, rotating inertia, point masses; then the root joint's reduction."""
+        ndof = self.n_dof_full
         self.frames = []
         self.elements = []
         self.local_stiffness = []
-        tension = self._tension_per_omega2()
+        gauss = self._gauss_points()
+        k_el, kg, shape_glob = self._element_stiffness(gauss)
+        acc = {k: np.zeros((ndof, ndof)) for k in _INERTIA_TERMS}
+        fc = np.zeros(ndof)
+        self._add_inertia(gauss, shape_glob, acc, fc)
+        self._add_point_masses(acc, fc)
+        self.k_elastic = 0.5 * (k_el + k_el.T)
+        self.m_full = 0.5 * (acc["mass"] + acc["mass"].T)
+        self.g1_full = 0.5 * (acc["coriolis"] - acc["coriolis"].T)
+        self.kg_full = 0.5 * (kg + kg.T)
+        self.ks_full = 0.5 * (acc["spin"] + acc["spin"].T) + 0.5 * (acc["rotation"] + acc["rotation"].T)
+        self.k2_full = self.kg_full + self.ks_full
+        self.fc_full = fc
+        self._reduce_at_root_joint(fc)
+
+    def _gauss_points(self) -> dict[str, np.ndarray]:
+        """Element starts and lengths (m), Gauss points and weights (m) from node a, frames and section properties.
+
+        One vectorised table look-up for all element midpoints and Gauss points.
+        """
+        rotor = self.rotor
         s_a_all = self.nodes_s[:-1]
         lengths = np.diff(self.nodes_s)
         xi, wi = gauss_legendre(_N_GAUSS, 1.0)
         xg_all = lengths[:, None] * xi[None, :]  # (e, g) from node a
         wg_all = lengths[:, None] * wi[None, :]
-        # one vectorised table look-up for all element midpoints and Gauss points
         r_mid = rotor.hub_radius + s_a_all + 0.5 * lengths
         r_gauss = rotor.hub_radius + s_a_all[:, None] + xg_all
-        props_mid = section_properties(st, radius, r_mid)
-        props = section_properties(st, radius, r_gauss.ravel())
-        frames = undeformed_sections(rotor, self.collective, r_mid).axes  # element frames at their middles
+        return {"s_a": s_a_all, "length": lengths, "x": xg_all, "w": wg_all,
+                "props_mid": section_properties(rotor.structure, rotor.radius, r_mid),
+                "props": section_properties(rotor.structure, rotor.radius, r_gauss.ravel()),
+                # element frames at their middles
+                "frames": undeformed_sections(rotor, self.collective, r_mid).axes}
+
+    def _element_stiffness(self, gauss: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Elastic stiffness, geometric stiffness of the centrifugal tension (per Omega^2), element shapes.
+
+        Also keeps each element's frame, (start, length, stiffness) and local stiffness matrix.
+        """
+        n_el, ndof = self.n_elements, self.n_dof_full
+        k_el = np.zeros((ndof, ndof))
+        kg = np.zeros((ndof, ndof))
+        tension = self._tension_per_omega2()
+        s_a_all, lengths, xg_all, wg_all = gauss["s_a"], gauss["length"], gauss["x"], gauss["w"]
+        props_mid, frames = gauss["props_mid"], gauss["frames"]
         shape_glob = np.empty((n_el, _N_GAUSS, 6, 12))
         for e in range(n_el):
             s_a, length, frame = s_a_all[e], lengths[e], frames[e]
@@ -154,39 +183,44 @@ class BladeModel:
             perp = slope[:, 1:, :]
             kg[dofs, dofs] += np.einsum("g,gin,gim->nm", wg_all[e] * tg, perp, perp)
             shape_glob[e] = _block(frame, 2) @ interp.shape @ t12.T
-        # inertia at the Gauss points of all elements at once, hub frame
-        fr = np.repeat(frames, _N_GAUSS, axis=0)  # (e g, 3, 3)
+        return k_el, kg, shape_glob
+
+    def _add_inertia(self, gauss: dict, shape_glob: np.ndarray, acc: dict[str, np.ndarray], fc: np.ndarray) -> None:
+        """Add the rotating inertia terms of the distributed mass, at the Gauss points of all elements, hub frame."""
+        n_el = self.n_elements
+        props, wg_all, xg_all = gauss["props"], gauss["w"], gauss["x"]
+        fr = np.repeat(gauss["frames"], _N_GAUSS, axis=0)  # (e g, 3, 3)
         off = np.einsum("kij,kj->ki", fr, props.mass_offset)
         sec = fr @ props.second_moment @ np.swapaxes(fr, 1, 2)
         w = wg_all.ravel()
         pm, po = mass_points(props.mass * w, off, sec * w[:, None, None])
-        pos = self.position(s_a_all[:, None] + xg_all)
+        pos = self.position(gauss["s_a"][:, None] + xg_all)
         terms = rotating_terms(pm.reshape(n_el, _N_GAUSS, -1), po.reshape(n_el, _N_GAUSS, -1, 3),
                                pos, shape_glob)
         for e in range(n_el):
             dofs = slice(6 * e, 6 * e + 12)
-            for k in names:
+            for k in _INERTIA_TERMS:
                 acc[k][dofs, dofs] += terms[k][e]
             fc[dofs] += terms["centrifugal"][e]
-        for pmass in st.get("point_masses", []) or []:
+
+    def _add_point_masses(self, acc: dict[str, np.ndarray], fc: np.ndarray) -> None:
+        """Add the rotating inertia terms of the rotor's point masses (offsets in the section frame)."""
+        rotor = self.rotor
+        for pmass in rotor.structure.get("point_masses", []) or []:
             s = float(pmass["r"]) - rotor.hub_radius
             shape, _ = self.interpolation_at(np.array([s]))
             frame = self.section_frame(s)
             off = frame @ np.array([0.0, pmass.get("offset_chordwise", 0.0), pmass.get("offset_normal", 0.0)])
             terms = rotating_terms(np.array([[float(pmass["mass"])]]), off[None, None, :],
                                    self.position(np.array([s])), shape)
-            for k in names:
+            for k in _INERTIA_TERMS:
                 acc[k] += terms[k]
             fc += terms["centrifugal"]
-        self.k_elastic = 0.5 * (k_el + k_el.T)
-        self.m_full = 0.5 * (acc["mass"] + acc["mass"].T)
-        self.g1_full = 0.5 * (acc["coriolis"] - acc["coriolis"].T)
-        self.kg_full = 0.5 * (kg + kg.T)
-        self.ks_full = 0.5 * (acc["spin"] + acc["spin"].T) + 0.5 * (acc["rotation"] + acc["rotation"].T)
-        self.k2_full = self.kg_full + self.ks_full
-        self.fc_full = fc
-        # root joint: reduced dofs
-        self.joint = root_joint(st.get("root_joint"), self.pitch_axis, self.section_frame(0.0))
+
+    def _reduce_at_root_joint(self, fc: np.ndarray) -> None:
+        """The root joint's dofs replace the root node's: the reduced matrices and centrifugal force."""
+        ndof = self.n_dof_full
+        self.joint = root_joint(self.rotor.structure.get("root_joint"), self.pitch_axis, self.section_frame(0.0))
         nj = len(self.joint.names)
         self.n_joint = nj
         t = np.zeros((ndof, nj + ndof - 6))
