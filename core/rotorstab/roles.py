@@ -259,21 +259,21 @@ def _validation_outputs() -> dict[str, OptionalOutput]:
 
 def _pole_outputs() -> dict[str, OptionalOutput]:
     # the subsystems use the names of the complete system with a prefix, each on its own pole dim
-    systems = {"structural": "the structure alone (no aerodynamics), M q'' + C q' + K q = 0",
+    systems = {"structural": "the structure alone (M q'' + C q' + K q = 0)",
                "collective": "the collective subsystem (coordinates ending in _collective)",
                "differential": "the differential subsystem (coordinates ending in _differential)"}
     variables = {"eigenvalue_real": ("1/s", "real part of the eigenvalue"),
                  "eigenvalue_imag": ("1/s", "imaginary part of the eigenvalue"),
                  "decay_rate": ("1/s", "decay rate -Re(lambda)"),
-                 "damping_ratio": ("1", "damping ratio -Re(lambda)/|lambda|"),
+                 "damping_ratio": ("1", "damping ratio -Re(lambda)/abs(lambda)"),
                  "frequency": ("Hz", "frequency Im(lambda)/2 pi"),
                  "mode_label": ("1", "mode label (str)")}
-    out = {f"{system}_{name}": OptionalOutput((f"{system}_pole",), units, f"{meaning} of {what}; Figs. 8, 10, 11 "
-                                              "and the report's coincidence finding")
+    out = {f"{system}_{name}": OptionalOutput((f"{system}_pole",), units, f"{meaning} of {what}; Fig. 8 (pole map), "
+                                              "Fig. 9 (root locus) and the report's critical poles and findings")
            for system, what in systems.items() for name, (units, meaning) in variables.items()}
     out["track_label"] = OptionalOutput(
         ("pole",), "1", "label of the mode followed along the sweep (written by track()); the lag-pole series of "
-                        "Figs. 9-10 and the report take it instead of mode_label when present")
+                        "Fig. 10 and the report's lag table and finding take it instead of mode_label")
     return out
 
 
