@@ -9,7 +9,7 @@ import pytest
 from rotorstab import OperatingCondition, Rotor, SectionMotion
 from rotorstab.engine.registry import get_registry
 from rotorstab.rotor import SpanwiseTable
-from rotorstab.testing import check_aerodynamic_fidelity, check_plugin_declaration
+from rotorstab.testing import check_plugin_declaration, parametrize_with_checks
 from rotorstab_llfw.plugin import LiftingLineFreeWake, TwinSimulation
 
 SHARPE = {"blades": 2, "hub_radius": 0.091, "blade_length": 0.8705, "chord": 0.0864, "airfoil": "naca0012"}
@@ -42,9 +42,11 @@ def test_registered_and_declared():
     assert (d["far_wake"], d["far_wake_depth"], d["far_wake_contraction"]) == ("cylinder", 2.0, 0.78)
 
 
-def test_conformance_kit():
-    # The core's contract checks, including: with the blades at rest the simulation holds steady().
-    check_aerodynamic_fidelity(LiftingLineFreeWake, options=TINY)
+# statelessness: tests/core/test_stateless.py (at these options too)
+@parametrize_with_checks([(LiftingLineFreeWake, {"options": TINY})], exclude_tags={"stateless"})
+def test_conformance_kit(plugin, check):
+    # The core's contract checks, one test each, including: with the blades at rest the simulation holds steady().
+    check()
 
 
 def test_steady_cached_and_frozen_exact_at_reference(marched):

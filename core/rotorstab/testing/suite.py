@@ -72,13 +72,16 @@ def check_plugin(cls: type[Plugin], *, options: dict | None = None, rotor: Rotor
 PluginCase = type[Plugin] | tuple[type[Plugin], dict[str, Any]]
 
 
-def parametrize_with_checks(plugins: Iterable[PluginCase]) -> Callable[[Callable], Callable]:
+def parametrize_with_checks(plugins: Iterable[PluginCase], *, exclude_tags: Iterable[str] = ()
+                            ) -> Callable[[Callable], Callable]:
     """A pytest decorator: one test per check of each plugin (in the style of scikit-learn's).
 
     Each item of ``plugins`` is a plugin class, or ``(class, keywords)`` with
     the keywords of :func:`plugin_checks` (``options``, ``rotor``,
     ``condition``).  The test gets the arguments ``plugin`` (the class) and
-    ``check`` (call it); its id is ``<plugin name>-<check name>``::
+    ``check`` (call it); its id is ``<plugin name>-<check name>``.  Checks
+    with a tag in ``exclude_tags`` are left out (e.g. ``stateless`` where
+    another test runs :func:`~rotorstab.testing.check_stateless`)::
 
         from rotorstab.testing import parametrize_with_checks
 
@@ -89,8 +92,11 @@ def parametrize_with_checks(plugins: Iterable[PluginCase]) -> Callable[[Callable
     import pytest
 
     params = []
+    excluded = frozenset(exclude_tags)
     for item in plugins:
         cls, keywords = (item if isinstance(item, tuple) else (item, {}))
         for name, check in plugin_checks(cls, **keywords):
+            if check.tags & excluded:
+                continue
             params.append(pytest.param(cls, check, id=f"{getattr(cls, 'name', cls.__qualname__)}-{name}"))
     return pytest.mark.parametrize(("plugin", "check"), params)
