@@ -99,6 +99,7 @@ class Plugin(abc.ABC):
         others): the order the built-in plugins always had, so that nothing
         keyed by the options changes with the order of the keywords.
         """
+        # the engine's schema helper, imported on use: the plugin API does not load the engine on import
         from rotorstab.engine.schema import apply_defaults
 
         merged = {**self.defaults(), **options}
