@@ -9,7 +9,7 @@ import pytest
 from rotorstab import OperatingCondition, Rotor, SectionMotion
 from rotorstab.engine.registry import get_registry
 from rotorstab.rotor import SpanwiseTable
-from rotorstab.testing import check_aerodynamic_fidelity, check_plugin_declaration
+from rotorstab.testing import check_plugin_declaration, parametrize_with_checks
 from rotorstab_llfw.plugin import LiftingLineFreeWake, TwinSimulation
 
 SHARPE = {"blades": 2, "hub_radius": 0.091, "blade_length": 0.8705, "chord": 0.0864, "airfoil": "naca0012"}
@@ -42,9 +42,11 @@ def test_registered_and_declared():
     assert (d["far_wake"], d["far_wake_depth"], d["far_wake_contraction"]) == ("cylinder", 2.0, 0.78)
 
 
-def test_conformance_kit():
-    # The core's contract checks, including: with the blades at rest the simulation holds steady().
-    check_aerodynamic_fidelity(LiftingLineFreeWake, options=TINY)
+# statelessness: tests/core/test_stateless.py (at these options too)
+@parametrize_with_checks([(LiftingLineFreeWake, {"options": TINY})], exclude_tags={"stateless"})
+def test_conformance_kit(plugin, check):
+    # The core's contract checks, one test each, including: with the blades at rest the simulation holds steady().
+    check()
 
 
 def test_steady_cached_and_frozen_exact_at_reference(marched):
@@ -108,7 +110,7 @@ def test_shared_twin_replays_exactly(marched):
     first, _ = run(grid)
     replayed, forces = run(grid)
     assert replayed.reference is first.reference  # shared, not marched again
-    plugin._twins.clear()
+    plugin._states.twins.clear()
     fresh, forces_fresh = run(grid)
     assert fresh.reference is not first.reference
     for a, b in zip(forces, forces_fresh, strict=True):
@@ -121,7 +123,7 @@ def test_shared_twin_replays_exactly(marched):
     run(grid)
     half = [0.5 * k * dt for k in range(1, 4)]
     other, forces_half = run(half)
-    plugin._twins.clear()
+    plugin._states.twins.clear()
     _, forces_half_fresh = run(half)
     for a, b in zip(forces_half, forces_half_fresh, strict=True):
         np.testing.assert_array_equal(a, b)
