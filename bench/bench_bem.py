@@ -16,6 +16,7 @@ import platform
 import time
 
 import numpy as np
+
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor
 from rotorstab_bem.plugin import BEMAerodynamics

@@ -21,6 +21,7 @@ import time
 
 import numba
 import numpy as np
+
 from rotorstab_llfw import biot_savart as bs
 
 GOAL = 0.30

@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numba
 import numpy as np
+
 from rotorstab import OperatingCondition, Rotor, SectionMotion
 from rotorstab_llfw.plugin import LiftingLineFreeWake
 

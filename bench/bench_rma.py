@@ -19,10 +19,11 @@ import time
 
 import numpy as np
 import xarray as xr
+from scipy import linalg, signal
+
 from rotorstab import OperatingCondition
 from rotorstab_eigen.method import EigenStability
 from rotorstab_rma.identifier import RMAIdentifier
-from scipy import linalg, signal
 
 GOAL_S = 10.0
 

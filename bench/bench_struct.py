@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+
 from rotorstab.post.campbell import campbell
 from rotorstab.rotor import Rotor
 from rotorstab_timoshenko.assembly import BladeModel

@@ -43,6 +43,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import yaml  # noqa: E402
+
 from rotorstab import OperatingCondition, Rotor, SectionMotion  # noqa: E402
 from rotorstab.engine.registry import get_registry  # noqa: E402
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+
 from rotorstab.engine.marching import prescribed_response
 from rotorstab.engine.registry import Registry
 from rotorstab.engine.schema import apply_defaults

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor
 from rotorstab.testing import parametrize_with_checks

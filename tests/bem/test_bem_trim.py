@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy.optimize import brentq
+
 from rotorstab.engine.trim import trim
 from rotorstab.errors import TrimError
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
@@ -19,7 +21,6 @@ from rotorstab.roles import StructuralSolver
 from rotorstab.rotor import Rotor
 from rotorstab_bem.plugin import BEMAerodynamics
 from rotorstab_bem.stations import stations_and_widths
-from scipy.optimize import brentq
 
 
 class PitchSpringBlade(StructuralSolver):

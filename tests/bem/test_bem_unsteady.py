@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.special import hankel2
+
 from rotorstab.airfoil import load_polar, parse_polar
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor
@@ -14,7 +16,6 @@ from rotorstab_bem.blade_loads import N_AUX, blade_loads
 from rotorstab_bem.plugin import BEMAerodynamics
 from rotorstab_bem.polar_lookup import coefficients, polar_arrays
 from rotorstab_bem.section_unsteady import theodorsen_jones
-from scipy.special import hankel2
 
 TWO_PI = 2 * np.pi
 LINEAR_POLAR = "\n".join(

@@ -25,6 +25,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import linalg, signal
+
 from rotorstab import coleman
 from rotorstab.engine import marching
 from rotorstab.engine.pipeline import multiblade_structure
@@ -32,7 +34,6 @@ from rotorstab.engine.registry import get_registry
 from rotorstab.engine.trim import steady_loads, steady_motion, trim
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
-from scipy import linalg, signal
 
 ROOT = Path(__file__).resolve().parents[2]
 SHARPE_WORKFLOW = ROOT / "workflows" / "sharpe_hover.yaml"

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from rotorstab.airfoil import (
     ANALYTIC_STALL_BLEND_DEG,
     ANALYTIC_STEP_DEG,

@@ -16,11 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.linalg import expm
+
 from rotorstab import so3
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor
 from rotorstab.section_frame import section_frame, undeformed_sections
-from scipy.linalg import expm
 
 OMEGA = 104.72  # rad/s (1000 rpm)
 RNG = np.random.default_rng(7)

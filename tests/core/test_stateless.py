@@ -16,6 +16,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from scipy.optimize import brentq
+
 from rotorstab import OperatingCondition, Rotor, SectionLoads, SectionMotion
 from rotorstab.testing import _difference, check_stateless, example_rotor
 from rotorstab_bem.plugin import BEMAerodynamics
@@ -23,7 +25,6 @@ from rotorstab_eigen.method import EigenStability
 from rotorstab_llfw.plugin import LiftingLineFreeWake
 from rotorstab_rma.identifier import RMAIdentifier
 from rotorstab_timoshenko.plugin import TimoshenkoStructure
-from scipy.optimize import brentq
 
 SHARPE = Path(__file__).resolve().parents[2] / "workflows" / "rotors" / "sharpe.yaml"
 #: the cheapest free wake of tests/llfw/test_llfw_plugin.py: a short steady march, about 1 s for the whole check

@@ -20,8 +20,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import rotorstab
 import yaml
+from scipy import signal
+
+import rotorstab
 from references.rigid_flap_lag import RigidBlade, rigid_flap_lag, spring_constant
 from rotorstab.engine import marching
 from rotorstab.engine.pipeline import multiblade_structure
@@ -29,7 +31,6 @@ from rotorstab.engine.registry import get_registry
 from rotorstab.engine.trim import steady_loads, trim
 from rotorstab.kinematics import OperatingCondition
 from rotorstab.rotor import Rotor
-from scipy import signal
 
 MASS, HUB, LENGTH, CHORD = 0.25, 0.091, 0.8705, 0.0864
 K_FLAP = spring_constant(5.22, MASS, LENGTH)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.linalg
+
 from references.rigid_flap_lag import (
     CONVENTIONS,
     SPRING_PLACEMENTS,

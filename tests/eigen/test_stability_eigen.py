@@ -11,11 +11,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import linalg
+
 from rotorstab.testing import parametrize_with_checks
 from rotorstab_eigen.eigenproblem import state_matrix
 from rotorstab_eigen.mac import mac_matrix
 from rotorstab_eigen.method import EigenStability
-from scipy import linalg
 
 
 def _structure(coords: list[str], m: np.ndarray, c: np.ndarray, k: np.ndarray) -> xr.Dataset:

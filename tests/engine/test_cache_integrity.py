@@ -14,8 +14,9 @@ import shutil
 import netCDF4
 import numpy as np
 import pytest
-import rotorstab
 import xarray as xr
+
+import rotorstab
 from rotorstab.cli import main
 from rotorstab.engine.cache import StepCache, key_of
 from rotorstab.engine.results import open_dataset

@@ -15,6 +15,7 @@ import sys
 from importlib import resources
 
 import pytest
+
 import rotorstab
 from rotorstab._sourcehash import BUILD_RECORD, tree_sha256
 from rotorstab.engine import pipeline, provenance, registry

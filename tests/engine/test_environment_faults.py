@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 import pytest
+
 from conftest import WORKFLOWS
 from rotorstab.cli import main
 from rotorstab.engine import results as results_module
@@ -144,6 +145,7 @@ def test_hdf5_failure_on_a_full_disk_reads_as_no_space(monkeypatch, tmp_path):
     """netCDF4 reports HDF5's failed write as RuntimeError('NetCDF: HDF error'), without the errno."""
     import numpy as np
     import xarray as xr
+
     from rotorstab import errors
     from rotorstab.engine.results import write_dataset
 

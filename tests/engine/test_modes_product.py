@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 import pytest
+
 import rotorstab
 from rotorstab.cli import main
 from rotorstab.engine import provenance

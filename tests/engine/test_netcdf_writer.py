@@ -8,6 +8,7 @@ import stat
 import netCDF4
 import numpy as np
 import xarray as xr
+
 from rotorstab.engine.results import (
     CHECKSUM_ATTR,
     _netcdf_ready,

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 import rotorstab
 from rotorstab.engine.results import open_dataset
 

@@ -21,6 +21,7 @@ import warnings
 from pathlib import Path
 
 import pytest
+
 import rotorstab
 from rotorstab.cli import main
 from rotorstab.engine import provenance

@@ -9,6 +9,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+
 from rotorstab import hookimpl
 from rotorstab.engine.registry import Registry, UnknownPluginError
 

@@ -12,6 +12,7 @@ import re
 from pathlib import Path
 
 import pytest
+
 from rotorstab.engine import pipeline, steps
 from rotorstab.engine.registry import get_registry, plugin_options
 from rotorstab.engine.workflow import load_workflow

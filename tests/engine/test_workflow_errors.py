@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+
 from rotorstab.cli import main
 
 WORKFLOWS = Path(__file__).resolve().parents[1] / "workflows"

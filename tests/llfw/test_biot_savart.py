@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from rotorstab_llfw import biot_savart as bs
 
 

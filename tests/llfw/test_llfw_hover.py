@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from rotorstab import OperatingCondition, Rotor, SectionMotion
 from rotorstab.engine.registry import get_registry
 from rotorstab_llfw.plugin import LiftingLineFreeWake

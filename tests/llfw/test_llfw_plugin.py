@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+
 from rotorstab import OperatingCondition, Rotor, SectionMotion
 from rotorstab.engine.registry import get_registry
 from rotorstab.rotor import SpanwiseTable

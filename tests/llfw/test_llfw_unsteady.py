@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from rotorstab import OperatingCondition, Rotor, SectionMotion
 from rotorstab_llfw.plugin import LiftingLineFreeWake
 

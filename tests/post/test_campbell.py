@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+
 from references.struct_references import rotating_flap_frobenius, uniform_rotor
 from rotorstab import StructuralSolver
 from rotorstab.post.campbell import campbell, default_rotor_speeds

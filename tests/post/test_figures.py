@@ -14,8 +14,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import rotorstab
 import xarray as xr
+
+import rotorstab
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.post import figures as fg
 from rotorstab.post import poles as pl

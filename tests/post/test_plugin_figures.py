@@ -9,6 +9,7 @@ import types
 import numpy as np
 import pytest
 import xarray as xr
+
 from rotorstab import hookimpl
 from rotorstab.engine.registry import get_registry
 from rotorstab.post import figures as fg

@@ -16,11 +16,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import rotorstab
 import xarray as xr
+from test_figures import check_png, sharpe_two_cases, synthetic_results  # noqa: F401 (fixture)
+
+import rotorstab
 from rotorstab.engine.results import open_dataset
 from rotorstab.engine.study import load_study
-from test_figures import check_png, sharpe_two_cases, synthetic_results  # noqa: F401 (fixture)
 
 REPORT = Path(__file__).resolve().parents[2] / "workflows" / "sharpe" / "report.py"
 

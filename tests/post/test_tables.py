@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_figures import synthetic_results
+
 from rotorstab.post.tables import (
     critical_table,
     critical_table_markdown,
@@ -11,7 +13,6 @@ from rotorstab.post.tables import (
     mode_table,
     mode_table_markdown,
 )
-from test_figures import synthetic_results
 
 
 def test_mode_table_per_case_and_label():

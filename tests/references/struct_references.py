@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from rotorstab.rotor import Rotor
 from scipy.optimize import brentq
+
+from rotorstab.rotor import Rotor
 
 #: Euler-Bernoulli cantilever roots beta_n L of cos(bL) cosh(bL) = -1
 #: (Blevins 1979, Formulas for Natural Frequency and Mode Shape, Table 8-1).

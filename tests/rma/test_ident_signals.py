@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import signal
+
 from rotorstab import OperatingCondition
 from rotorstab_rma.chirp import chirp
 from rotorstab_rma.frequency_response import h1_estimate
 from rotorstab_rma.identifier import RMAIdentifier
 from rotorstab_rma.integral_coherence import integral_coherence
 from rotorstab_rma.multisine import multisine
-from scipy import signal
 
 HOVER = OperatingCondition(rotor_speed=104.72, collective_pitch=0.1)
 

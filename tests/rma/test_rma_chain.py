@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 import rotorstab
 
 WORKFLOWS = Path(__file__).resolve().parents[1] / "workflows"

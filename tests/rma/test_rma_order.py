@@ -14,11 +14,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import signal
+
 from rotorstab import OperatingCondition
 from rotorstab_rma.identifier import RMAIdentifier
 from rotorstab_rma.realisation import StateSpaceRMA
 from rotorstab_rma.rma_common_poles import constrain_poles, vector_fit
-from scipy import signal
 
 A = np.array([[-25.0, 0.0, 0.0], [0.0, -60.0, -80.0], [0.0, 80.0, -60.0]])
 B = np.array([[1.0, 0.5], [0.6, -1.0], [-0.4, 0.8]])

@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import signal
+
 from rotorstab import OperatingCondition
 from rotorstab.engine.registry import get_registry
 from rotorstab.engine.results import check_attrs, open_dataset, write_dataset
 from rotorstab.testing import parametrize_with_checks
 from rotorstab_eigen.method import EigenStability
 from rotorstab_rma.identifier import RMAIdentifier
-from scipy import signal
 
 
 @pytest.mark.parametrize(("role", "name"), [("identifier", "rma"), ("stability", "eigen")])

@@ -9,13 +9,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import xarray as xr
+from scipy import signal
+
 from rotorstab import OperatingCondition
 from rotorstab_rma.fit_error import relative_rms_error
 from rotorstab_rma.identifier import RMAIdentifier
 from rotorstab_rma.realisation import RationalModel, StateSpaceRMA, realise, simulate
 from rotorstab_rma.rma_common_poles import vector_fit
 from rotorstab_rma.rma_roger import roger_fit
-from scipy import signal
 
 FREQ = np.arange(0.5, 60.0001, 0.25)
 S = 2j * np.pi * FREQ

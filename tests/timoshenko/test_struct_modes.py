@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from references.struct_references import (
     EB_CANTILEVER_BETA_L,
     rotating_flap_frobenius,

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import yaml
+
 from rotorstab import OperatingCondition, SectionLoads
 from rotorstab.engine.registry import get_registry
 from rotorstab.rotor import Rotor

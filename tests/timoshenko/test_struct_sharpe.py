@@ -9,6 +9,7 @@ import jsonschema
 import numpy as np
 import pytest
 import yaml
+
 from rotorstab.rotor import ROTOR_SCHEMA, Rotor
 from rotorstab_timoshenko import calibrate
 from rotorstab_timoshenko.rotor_schema import STRUCTURE_SCHEMA

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
 from references.struct_references import rotating_flap_frobenius, uniform_rotor
 from rotorstab import OperatingCondition, SectionLoads
 from rotorstab_timoshenko.assembly import BladeModel
 from rotorstab_timoshenko.corotational import CorotationalBlade, EquilibriumError, log_so3
 from rotorstab_timoshenko.plugin import TimoshenkoStructure
-from scipy.integrate import solve_ivp
-from scipy.optimize import brentq
 
 #: Mattiasson (1981), "Numerical results from large deflection beam and frame problems
 #: analysed by means of elliptic integrals", Int. J. Numer. Meth. Eng. 17, 145-153,

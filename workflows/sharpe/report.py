@@ -39,6 +39,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.engine.modes import HOW_TO_MAKE
 from rotorstab.engine.study import load_study
 from rotorstab.post import figures as fg
@@ -121,6 +122,7 @@ def workflow_of(results: xr.Dataset | None) -> Any:
     result directory).
     """
     import yaml
+
     from rotorstab.engine.workflow import load_workflow
 
     prov = _provenance(results)

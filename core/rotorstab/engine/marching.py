@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+
 from rotorstab import coleman, so3
 from rotorstab.engine.trim import steady_loads, steady_motion
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion

@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.engine import provenance
 from rotorstab.engine.cache import _write_text_atomic, file_bytes_sha256, key_of
 from rotorstab.engine.pipeline import named_files

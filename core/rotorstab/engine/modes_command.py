@@ -15,6 +15,7 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+
 from rotorstab.engine.modes import compute_modes, study_modes
 from rotorstab.engine.results import write_dataset
 from rotorstab.engine.workflow import load_workflow

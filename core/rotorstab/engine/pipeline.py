@@ -26,6 +26,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.engine import steps
 from rotorstab.engine.provenance import engine_identity, now
 from rotorstab.engine.registry import get_registry

@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 import xarray as xr
+
 from rotorstab import __version__
 from rotorstab._sourcehash import BUILD_RECORD, tree_sha256
 from rotorstab.vector_width import vector_width

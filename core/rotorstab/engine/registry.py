@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import pluggy
+
 from rotorstab import hookspecs
 from rotorstab.roles import ROLES, Plugin
 

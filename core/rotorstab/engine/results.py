@@ -28,6 +28,7 @@ import dask
 import netCDF4
 import numpy as np
 import xarray as xr
+
 from rotorstab.errors import no_space_error
 
 __all__ = ["write_dataset", "open_dataset", "split_complex", "merge_complex", "dataset_hash", "check_attrs",

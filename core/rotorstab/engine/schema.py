@@ -14,6 +14,7 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 import jsonschema
+
 from rotorstab.errors import InputError
 
 __all__ = ["apply_defaults", "validate", "key_path", "did_you_mean", "check_finite", "line_of"]

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import xarray as xr
+
 from rotorstab import coleman
 from rotorstab.engine import marching
 from rotorstab.engine import trim as trim_module

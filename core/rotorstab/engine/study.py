@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.engine import provenance
 from rotorstab.engine.executors import make_executor
 from rotorstab.engine.lock import OutputLock

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import xarray as xr
+
 from rotorstab.engine import pipeline, provenance, steps
 from rotorstab.engine.cache import StepCache, key_of, store_step
 from rotorstab.engine.executors import Executor

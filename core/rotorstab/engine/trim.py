@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.errors import TrimError
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
 from rotorstab.roles import AerodynamicFidelity, StructuralSolver

@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
 from rotorstab.errors import InputError
 
 __all__ = ["load", "load_text", "MAX_BYTES", "MAX_VALUES", "MAX_DEPTH"]

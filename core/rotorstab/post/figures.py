@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import xarray as xr
+
 from rotorstab.post.plots import (
     campbell_plot,
     induced_velocity_plot,
@@ -221,6 +222,7 @@ def study_figures(workflow: Any, directory: str | Path, files: dict[str, Path]) 
         Figure name (``fig02_campbell``, ...) -> PNG path, for the figures drawn.
     """
     import matplotlib
+
     from rotorstab.engine.study import load_study
 
     matplotlib.use("Agg", force=False)

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.post.poles import case_text, critical_pole, lag_poles, select_case, sweep_dim, unit
 
 __all__ = ["Finding", "block_masks", "block_ratios", "block_diagonal_finding", "critical_mode_finding",

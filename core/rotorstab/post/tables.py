@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.post.poles import critical_pole, lag_poles, select_case, subsystem_poles, sweep_dim
 
 __all__ = ["num", "markdown_table", "mode_table", "mode_table_markdown", "critical_table", "critical_table_markdown"]

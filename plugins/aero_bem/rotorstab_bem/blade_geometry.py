@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from rotorstab.airfoil import load_polar
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor

@@ -6,6 +6,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
+
 from rotorstab import hookimpl
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.roles import AerodynamicFidelity

@@ -14,6 +14,7 @@ from typing import NamedTuple
 
 import numba
 import numpy as np
+
 from rotorstab.airfoil import MACH_LIMIT, Polar
 
 __all__ = ["PolarArrays", "polar_arrays", "coefficients"]

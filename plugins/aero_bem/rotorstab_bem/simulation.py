@@ -15,6 +15,7 @@ initial deformation keeps the initial (steady) loads exactly.
 from __future__ import annotations
 
 import numpy as np
+
 from rotorstab.kinematics import SectionLoads, SectionMotion
 
 from .blade_geometry import BladeGeometry, blade_frame, frame_arrays

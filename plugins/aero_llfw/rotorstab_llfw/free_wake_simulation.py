@@ -31,6 +31,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
 
 from . import biot_savart as bs

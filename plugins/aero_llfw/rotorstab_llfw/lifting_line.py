@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.rotor import Rotor
 from rotorstab.section_frame import section_frame, undeformed_sections

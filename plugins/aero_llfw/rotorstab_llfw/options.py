@@ -8,6 +8,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
 from rotorstab.kinematics import OperatingCondition
 from rotorstab.rotor import Rotor
 

@@ -15,6 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
+
 from rotorstab import hookimpl
 from rotorstab.kinematics import OperatingCondition, SectionMotion
 from rotorstab.memo import digest

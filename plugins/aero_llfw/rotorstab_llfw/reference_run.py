@@ -22,6 +22,7 @@ import threading
 from collections.abc import Callable
 
 import numpy as np
+
 from rotorstab.kinematics import SectionLoads, SectionMotion
 
 from .free_wake_simulation import FreeWakeSimulation, RecordedStep

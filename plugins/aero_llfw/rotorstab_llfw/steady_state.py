@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.kinematics import SectionMotion
 from rotorstab.memo import Memo
 

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.post.plots import axes_of, new_figure, require
 from rotorstab.post.poles import case_text, select_case, unit
 

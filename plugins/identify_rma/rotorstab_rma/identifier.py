@@ -12,6 +12,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.kinematics import OperatingCondition
 from rotorstab.roles import Identifier
 

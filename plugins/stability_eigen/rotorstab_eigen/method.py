@@ -32,8 +32,9 @@ from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
-from rotorstab.roles import StabilityMethod
 from scipy.sparse.csgraph import connected_components
+
+from rotorstab.roles import StabilityMethod
 
 from .eigenproblem import eigen, keep_upper, state_matrix
 from .labels import pole_labels

@@ -27,10 +27,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+from threadpoolctl import threadpool_limits
+
 from rotorstab import so3
 from rotorstab.rotor import Rotor
 from rotorstab.section_frame import undeformed_sections
-from threadpoolctl import threadpool_limits
 
 from .beam_element import element_interpolation, gauss_legendre
 from .root_joint import RootJoint, root_joint

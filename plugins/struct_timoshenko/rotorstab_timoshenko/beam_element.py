@@ -24,6 +24,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from rotorstab import so3
 
 __all__ = ["ElementInterpolation", "element_interpolation", "gauss_legendre"]

@@ -26,8 +26,9 @@ from pathlib import Path
 
 import numpy as np
 import yaml
-from rotorstab.rotor import Rotor
 from scipy.optimize import least_squares
+
+from rotorstab.rotor import Rotor
 
 from .assembly import BladeModel
 from .modes import blade_modes

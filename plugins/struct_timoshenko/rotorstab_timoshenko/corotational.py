@@ -30,8 +30,9 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
-from rotorstab import so3
 from threadpoolctl import threadpool_limits
+
+from rotorstab import so3
 
 __all__ = ["exp_so3", "log_so3", "CorotationalBlade", "EquilibriumError", "StaticState"]
 

@@ -23,9 +23,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 import xarray as xr
+from threadpoolctl import threadpool_limits
+
 from rotorstab import OperatingCondition, Rotor, SectionLoads, StructuralSolver, hookimpl
 from rotorstab.memo import Memo, digest
-from threadpoolctl import threadpool_limits
 
 from .assembly import BladeModel
 from .corotational import CorotationalBlade, equilibrium_dataset, station_state

@@ -30,6 +30,7 @@ All terms are returned per unit ``Omega`` (G) or ``Omega^2`` (the others).
 from __future__ import annotations
 
 import numpy as np
+
 from rotorstab import so3
 
 __all__ = ["mass_points", "rotating_terms"]

@@ -19,6 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 from rotorstab import so3
 from rotorstab.rotor import SpanwiseTable
 

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.post.plots.base import axes_of
 
 __all__ = ["campbell_plot"]

@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.post.plots.base import axes_of, new_figure, require
 from rotorstab.post.poles import (
     case_text,

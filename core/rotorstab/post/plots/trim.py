@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
+
 from rotorstab.post.plots.base import axes_of, require
 from rotorstab.post.poles import case_text, ok_cases, select_case, sweep_dim, sweep_label, unit
 
