@@ -24,6 +24,7 @@ shares them.
 from __future__ import annotations
 
 import abc
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol, runtime_checkable
 
@@ -99,25 +100,39 @@ class Plugin(abc.ABC):
         others): the order the built-in plugins always had, so that nothing
         keyed by the options changes with the order of the keywords.
         """
-        # the engine's schema helper, imported on use: the plugin API does not load the engine on import
-        from rotorstab.engine.schema import apply_defaults
-
-        merged = {**self.defaults(), **options}
-        self.options: dict[str, Any] = apply_defaults(self.options_schema, merged)
+        self.options: dict[str, Any] = self.complete_options(options)
 
     @classmethod
-    def defaults(cls) -> dict[str, Any]:
-        """The options of an empty options mapping: every ``default`` of ``options_schema`` (nested too).
+    def complete_options(cls, options: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """The options a plugin is made with: those given, plus the default of every option not given.
+
+        The one place where option defaults are applied (from
+        ``options_schema``, recursively into sub-mappings): the workflow's
+        options (which enter the cache keys), the registry, the conformance
+        kit and ``__init__`` all take them from here.  Applying it to options
+        it made already changes nothing.
+
+        Parameters
+        ----------
+        options : mapping, optional
+            The options given (validated against the schema by the caller); not modified.
 
         Returns
         -------
         dict
-            Option name -> default, in the schema's order (deep copies: a
-            plugin may change its options without changing the schema).
+            A new mapping in the schema's order (then any others), defaults deep-copied, so that a plugin
+            may change its options without changing the schema.
         """
+        # the engine's schema helper, imported on use: the plugin API does not load the engine on import
         from rotorstab.engine.schema import apply_defaults
 
-        return apply_defaults(cls.options_schema, {})
+        defaults = apply_defaults(cls.options_schema, {})
+        return apply_defaults(cls.options_schema, {**defaults, **(options or {})})
+
+    @classmethod
+    def defaults(cls) -> dict[str, Any]:
+        """The options of an empty options mapping: every ``default`` of ``options_schema`` (nested too)."""
+        return cls.complete_options({})
 
     def __repr__(self) -> str:
         return f"<{self.role} plugin {self.name!r} v{self.version} {self.options}>"

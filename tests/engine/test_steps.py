@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 
 from rotorstab.engine import pipeline, steps
-from rotorstab.engine.registry import get_registry, plugin_options
+from rotorstab.engine.registry import get_registry
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.roles import ROLES
 
@@ -67,11 +67,11 @@ def test_plugins_are_made_with_the_options_of_their_keys(ctx):
     for role in ROLES:
         name, options = ctx.models[role]
         cls = reg.info(role, name).cls
-        assert options == plugin_options(cls, options)  # complete already: applying the defaults again is a no-op
+        assert options == cls.complete_options(options)  # complete already: applying the defaults again is a no-op
         assert pipeline.plugin(ctx, role).options == options == ctx.model_key(role)["options"]
         defaults = {k for k, v in cls.options_schema.get("properties", {}).items() if "default" in v}
         made = reg.create(role, name, {})
-        assert made.options == plugin_options(cls) and defaults <= set(made.options), role
+        assert made.options == cls.complete_options() and defaults <= set(made.options), role
 
 
 def _documented_rows() -> dict[str, tuple[str, str, str]]:

@@ -28,8 +28,7 @@ import pluggy
 from rotorstab import hookspecs
 from rotorstab.roles import ROLES, Plugin
 
-__all__ = ["PluginInfo", "PluginProblem", "Registry", "get_registry", "UnknownPluginError", "package_source_sha256",
-           "plugin_options"]
+__all__ = ["PluginInfo", "PluginProblem", "Registry", "get_registry", "UnknownPluginError", "package_source_sha256"]
 
 
 class UnknownPluginError(LookupError):
@@ -54,34 +53,6 @@ class PluginInfo:
         return {"role": self.role, "name": self.name, "version": self.version,
                 "distribution": self.distribution, "entry_point": self.entry_point,
                 "class": f"{self.cls.__module__}.{self.cls.__qualname__}", "source_sha256": self.source_sha256}
-
-
-def plugin_options(cls: type[Plugin], options: Mapping[str, Any] | None = None) -> dict[str, Any]:
-    """The options a plugin is constructed with: those given, plus the default of every option not given.
-
-    The one place where a plugin's option defaults are applied (from its
-    ``options_schema``, recursively into sub-mappings): the workflow's
-    options (:func:`rotorstab.engine.workflow.load_workflow`, which enter the
-    cache keys), :meth:`Registry.create` and the conformance kit all take
-    them from here, so a plugin's ``__init__`` always receives the complete
-    option mapping and never needs defaults of its own.  Applying it to
-    options it made already changes nothing.
-
-    Parameters
-    ----------
-    cls : type of Plugin
-        The plugin class.
-    options : mapping, optional
-        The options given (validated against the schema by the caller); not modified.
-
-    Returns
-    -------
-    dict
-        A new mapping, every option of the schema that has a default present.
-    """
-    from rotorstab.engine.schema import apply_defaults
-
-    return apply_defaults(cls.options_schema, dict(options or {}))
 
 
 @functools.cache
@@ -200,9 +171,9 @@ class Registry:
             raise UnknownPluginError(f"unknown {role} plugin {name!r}; known: {known}") from None
 
     def create(self, role: str, name: str, options: Mapping[str, Any] | None = None) -> Plugin:
-        """Instantiate a plugin with its options, defaults applied (:func:`plugin_options`)."""
+        """Instantiate a plugin with its options, defaults applied (:meth:`rotorstab.roles.Plugin.complete_options`)."""
         cls = self.info(role, name).cls
-        return cls(**plugin_options(cls, options))
+        return cls(**cls.complete_options(options))
 
     def all(self) -> list[PluginInfo]:
         return [info for role in ROLES for info in self.plugins[role].values()]

@@ -19,7 +19,7 @@ from typing import Any
 
 from rotorstab.airfoil import load_polar, resolve_airfoil
 from rotorstab.engine import yamlio
-from rotorstab.engine.registry import Registry, get_registry, plugin_options
+from rotorstab.engine.registry import Registry, get_registry
 from rotorstab.engine.schema import apply_defaults, check_finite, did_you_mean, line_of, validate
 from rotorstab.errors import InputError
 from rotorstab.kinematics import OperatingCondition
@@ -328,7 +328,7 @@ def _models(data: dict, registry: Registry, file: str,
             lines: dict) -> tuple[dict[str, tuple[str, dict]], dict[str, str]]:
     """``role -> (plugin name, options)`` and ``role -> plugin version``: names, then options by the plugin's schema.
 
-    The options are complete (:func:`~rotorstab.engine.registry.plugin_options`):
+    The options are complete (:meth:`~rotorstab.roles.Plugin.complete_options`):
     what the plugin is made with and what enters the cache keys are the same.
     A plugin with a ``seed`` option not given gets the study's seed.
     """
@@ -348,7 +348,7 @@ def _models(data: dict, registry: Registry, file: str,
         validate(spec, info.cls.options_schema, file, lines, ("models", role))
         if "seed" in info.cls.options_schema.get("properties", {}) and "seed" not in spec:
             spec["seed"] = int(data["execution"].get("seed", 0))  # one seed for every random number of a study
-        models[role] = (name, plugin_options(info.cls, spec))
+        models[role] = (name, info.cls.complete_options(spec))
         versions[role] = info.version
     return models, versions
 

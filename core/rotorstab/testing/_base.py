@@ -11,7 +11,6 @@ import numpy as np
 import xarray as xr
 
 from rotorstab.engine.results import check_attrs
-from rotorstab.engine.schema import apply_defaults
 from rotorstab.kinematics import OperatingCondition
 from rotorstab.roles import Plugin
 from rotorstab.rotor import Rotor
@@ -39,7 +38,7 @@ def instance(plugin: Plugin | type, options: dict | None) -> Plugin:
     """The instance itself, or one of the class made as the engine makes it (schema defaults applied)."""
     if isinstance(plugin, Plugin):
         return plugin
-    return plugin(**apply_defaults(plugin.options_schema, dict(options or {})))
+    return plugin(**plugin.complete_options(options))
 
 
 def factory(plugin: Plugin | type, options: dict | None) -> Callable[[], Plugin]:

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import jsonschema
 
-from rotorstab.engine.schema import apply_defaults
 from rotorstab.roles import ROLES, Plugin
 
 from ._base import Check, named, run_checks, who
@@ -33,7 +32,7 @@ def _schema(cls: type[Plugin]) -> None:
 
 
 def _defaults_construct(cls: type[Plugin]) -> None:
-    defaults = apply_defaults(cls.options_schema, {})
+    defaults = cls.defaults()
     jsonschema.validate(defaults, cls.options_schema)
     cls(**defaults)
 
@@ -41,7 +40,7 @@ def _defaults_construct(cls: type[Plugin]) -> None:
 def _direct_construction(cls: type[Plugin]) -> None:
     # built with no options (as a test builds it), a plugin has what the engine would give it
     options = cls().options
-    defaults = apply_defaults(cls.options_schema, {})
+    defaults = cls.defaults()
     missing = sorted(set(defaults) - set(options))
     assert not missing, f"{who(cls)}: built without options, its options lack the schema defaults {missing}"
 
