@@ -1,6 +1,6 @@
 """The steady aeroelastic equilibrium (trim) at a fixed collective.
 
-Sharpe's hover tests are at fixed collective, not at a thrust target, so the
+Hover stability tests are commonly flown at fixed collective, not at a thrust target, so the
 trim here is the fixed-point iteration between the aerodynamic loads and the
 blade deformation (the trimmed aeroelastic equilibrium of the paper, sec. 3):
 

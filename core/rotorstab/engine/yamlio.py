@@ -24,7 +24,7 @@ from rotorstab.errors import InputError
 
 __all__ = ["load", "load_text", "MAX_BYTES", "MAX_VALUES", "MAX_DEPTH"]
 
-#: Largest workflow or rotor file read (bytes): about 60 times the Sharpe rotor file with its tables.
+#: Largest workflow or rotor file read (bytes): about 60 times a rotor file with full spanwise structural tables.
 MAX_BYTES = 256 * 1024
 #: Most values (mappings, lists, keys and scalars) a document may hold with every alias expanded: some hundred
 #: times a rotor file with detailed tables, and few enough that checking any document takes well under a second.

@@ -17,7 +17,7 @@ from rotorstab.rotor import Rotor
 
 
 def example_rotor(structure: dict | None = None) -> Rotor:
-    """A small two-bladed hover rotor with Sharpe's Table 1 geometry (SI)."""
+    """A small two-bladed model-scale hover rotor: radius 0.961 m, chord 0.0864 m, NACA 0012 (SI)."""
     data = {"name": "conformance rotor", "blades": 2, "hub_radius": 0.091, "blade_length": 0.87,
             "chord": 0.0864, "airfoil": "naca0012", "structure": structure or {}}
     return Rotor.from_dict(data)

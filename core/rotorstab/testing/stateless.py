@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
@@ -28,44 +28,52 @@ def _difference(a: Any, b: Any, path: str = "") -> str | None:
     """Where ``a`` and ``b`` differ in any bit (None if nowhere): datasets, arrays, loads, mappings, numbers."""
     where = path or "the output"
     if isinstance(a, xr.Dataset) or isinstance(b, xr.Dataset):
-        if not (isinstance(a, xr.Dataset) and isinstance(b, xr.Dataset)):
-            return f"{where}: a {type(a).__name__} against a {type(b).__name__}"
-        for group, va, vb in (("variable", a.data_vars, b.data_vars), ("coordinate", a.coords, b.coords)):
-            if set(va) != set(vb):
-                return f"{where}: {group}(s) {sorted(map(str, set(va) ^ set(vb)))} in one output only"
-            for name in va:
-                x, y = a[name].variable, b[name].variable
-                if x.dims != y.dims:
-                    return f"{name!r}: dims {x.dims} against {y.dims}"
-                diff = _difference(x.values, y.values, repr(name)) or _difference(x.attrs, y.attrs, f"{name!r}.attrs")
-                if diff:
-                    return diff
-        return _difference(a.attrs, b.attrs, f"{path}attrs")
+        return _dataset_difference(a, b, path, where)
     if dataclasses.is_dataclass(a) and not isinstance(a, type):
-        if type(a) is not type(b):
-            return f"{where}: a {type(a).__name__} against a {type(b).__name__}"
-        for f in dataclasses.fields(a):
-            diff = _difference(getattr(a, f.name), getattr(b, f.name), f"{path}.{f.name}" if path else f.name)
-            if diff:
-                return diff
-        return None
+        return _record_difference(a, b, path, where)
     if isinstance(a, dict) or isinstance(b, dict):
         if not (isinstance(a, dict) and isinstance(b, dict)) or set(a) != set(b):
             return f"{where}: keys {sorted(map(str, a))} against {sorted(map(str, b))}"
-        for k in a:
-            diff = _difference(a[k], b[k], f"{path}[{k!r}]")
-            if diff:
-                return diff
-        return None
+        return _first(_difference(a[k], b[k], f"{path}[{k!r}]") for k in a)
     if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
         if len(a) != len(b):
             return f"{where}: {len(a)} items against {len(b)}"
-        for i, (x, y) in enumerate(zip(a, b, strict=True)):
-            diff = _difference(x, y, f"{path}[{i}]")
+        return _first((_difference(x, y, f"{path}[{i}]") for i, (x, y) in enumerate(zip(a, b, strict=True))))
+    return _array_difference(np.asarray(a), np.asarray(b), where)
+
+
+def _first(differences: Iterable[str | None]) -> str | None:
+    """The first difference found, evaluated lazily (None if none)."""
+    return next((d for d in differences if d), None)
+
+
+def _dataset_difference(a: Any, b: Any, path: str, where: str) -> str | None:
+    """Variables and coordinates (names, dims, values, attributes), then the global attributes."""
+    if not (isinstance(a, xr.Dataset) and isinstance(b, xr.Dataset)):
+        return f"{where}: a {type(a).__name__} against a {type(b).__name__}"
+    for group, va, vb in (("variable", a.data_vars, b.data_vars), ("coordinate", a.coords, b.coords)):
+        if set(va) != set(vb):
+            return f"{where}: {group}(s) {sorted(map(str, set(va) ^ set(vb)))} in one output only"
+        for name in va:
+            x, y = a[name].variable, b[name].variable
+            if x.dims != y.dims:
+                return f"{name!r}: dims {x.dims} against {y.dims}"
+            diff = _difference(x.values, y.values, repr(name)) or _difference(x.attrs, y.attrs, f"{name!r}.attrs")
             if diff:
                 return diff
-        return None
-    x, y = np.asarray(a), np.asarray(b)
+    return _difference(a.attrs, b.attrs, f"{path}attrs")
+
+
+def _record_difference(a: Any, b: Any, path: str, where: str) -> str | None:
+    """A dataclass (section loads, motion): same type, then field by field."""
+    if type(a) is not type(b):
+        return f"{where}: a {type(a).__name__} against a {type(b).__name__}"
+    return _first(_difference(getattr(a, f.name), getattr(b, f.name), f"{path}.{f.name}" if path else f.name)
+                   for f in dataclasses.fields(a))
+
+
+def _array_difference(x: np.ndarray, y: np.ndarray, where: str) -> str | None:
+    """Bit for bit for numbers (with the largest difference when not), by value for anything else."""
     if x.dtype != y.dtype or x.shape != y.shape:
         return f"{where}: {x.dtype}{x.shape} against {y.dtype}{y.shape}"
     if x.dtype.kind in "biufc":

@@ -11,8 +11,8 @@ real or come in conjugate pairs (stored consecutively, positive imaginary
 part first) and residue matrices ``R_k`` (conjugate for conjugate poles).
 
 The realisation is the paper's Eq. (9), ``H = s^2 A2 + s A1 + A0 + C (sI - A)^-1 B``,
-in the time domain (the paper's Eq. 10 with the misprint corrected, see the
-design brief)::
+in the time domain (the paper's Eq. 10 with the misprint corrected, see
+docs/identification.md, section 5)::
 
     zeta_dot = A zeta + B q,     f = A2 q_ddot + A1 q_dot + A0 q + C zeta
 

@@ -2,8 +2,8 @@
 
 With the multiblade structural matrices ``M, C, K`` (Eq. 5) and the RMA of
 Eq. (9) (``zeta' = A zeta + B q``, ``f = A2 q'' + A1 q' + A0 q + C_a zeta``)
-Eq. (4) becomes (Eq. 11 with the misprint of the paper corrected, see the
-design brief)::
+Eq. (4) becomes (Eq. 11 with the misprint of the paper corrected, see
+docs/identification.md, section 5)::
 
     (M - A2) q'' + (C - A1) q' + (K - A0) q - C_a zeta = 0
     zeta' = A zeta + B q
