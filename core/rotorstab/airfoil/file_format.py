@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rotorstab.polar import Polar
+from rotorstab.airfoil.table import Polar
 
 __all__ = ["parse_polar"]
 

@@ -1,7 +1,7 @@
 """Analytic airfoils (``docs/airfoil.md``, "Analytic airfoil"): a polar from formulas instead of a file.
 
 Linear lift, constant drag and moment, optionally a flat-plate post-stall
-range, sampled into an ordinary one-table :class:`~rotorstab.polar.Polar`
+range, sampled into an ordinary one-table :class:`~rotorstab.airfoil.table.Polar`
 so that every consumer of tables works unchanged;
 :func:`rotorstab.airfoil.load_polar` accepts the parameters as a mapping
 (the ``airfoil:`` mapping of a rotor file).
@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from rotorstab.polar import Polar
+from rotorstab.airfoil.table import Polar
 
 __all__ = ["analytic_polar", "analytic_key", "ANALYTIC_STEP_DEG", "ANALYTIC_STALL_BLEND_DEG", "ANALYTIC_REYNOLDS"]
 

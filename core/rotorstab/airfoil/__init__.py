@@ -1,6 +1,6 @@
 """Airfoil polars: where a rotor's ``airfoil:`` comes from, and the one way to load it.
 
-A polar file (format in ``docs/airfoil.md``, :mod:`rotorstab.polar_file`)
+A polar file (format in ``docs/airfoil.md``, :mod:`rotorstab.airfoil.file_format`)
 holds one or more tables of ``alpha (degree), cl, cd, cm`` covering
 -180..180 degree, each at one Reynolds number.  :func:`load_polar` resolves
 a bare name (``"naca0012"``) to a file shipped in :mod:`rotorstab.data` and
@@ -8,10 +8,10 @@ anything else to a path; :func:`resolve_airfoil` makes the path of a rotor
 file's ``airfoil:`` absolute against the folder of that rotor file, so that
 a study does not depend on the directory it is run from.  A mapping instead
 of a name holds the parameters of an analytic airfoil
-(:mod:`rotorstab.polar_analytic`).
+(:mod:`rotorstab.airfoil.analytic`).
 
 The table model itself, its interpolation in angle of attack and Reynolds
-number and its Prandtl-Glauert correction, is :class:`rotorstab.polar.Polar`;
+number and its Prandtl-Glauert correction, is :class:`rotorstab.airfoil.table.Polar`;
 this module gives it, and the parser and analytic model, under their
 established names (``from rotorstab.airfoil import load_polar, Polar,
 MACH_LIMIT``).
@@ -25,15 +25,15 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from rotorstab.polar import MACH_LIMIT, Polar, prandtl_glauert_factor
-from rotorstab.polar_analytic import (
+from rotorstab.airfoil.analytic import (
     ANALYTIC_REYNOLDS,
     ANALYTIC_STALL_BLEND_DEG,
     ANALYTIC_STEP_DEG,
     analytic_key,
     analytic_polar,
 )
-from rotorstab.polar_file import parse_polar
+from rotorstab.airfoil.file_format import parse_polar
+from rotorstab.airfoil.table import MACH_LIMIT, Polar, prandtl_glauert_factor
 
 __all__ = ["Polar", "analytic_polar", "load_polar", "parse_polar", "prandtl_glauert_factor", "resolve_airfoil",
            "MACH_LIMIT", "ANALYTIC_STEP_DEG", "ANALYTIC_STALL_BLEND_DEG", "ANALYTIC_REYNOLDS"]

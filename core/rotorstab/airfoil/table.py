@@ -2,8 +2,8 @@
 
 A :class:`Polar` holds one or more tables of ``cl, cd, cm`` on a common
 angle-of-attack grid covering -180..180 degree, each at one Reynolds number
-(read from a file by :mod:`rotorstab.polar_file`, or sampled from a formula
-by :mod:`rotorstab.polar_analytic`; :func:`rotorstab.airfoil.load_polar`
+(read from a file by :mod:`rotorstab.airfoil.file_format`, or sampled from a formula
+by :mod:`rotorstab.airfoil.analytic`; :func:`rotorstab.airfoil.load_polar`
 gives either).
 
 Interpolation is linear in angle of attack and linear in ``log(Re)`` between
