@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from rotorstab.post.campbell import campbell
+from rotorstab.engine.campbell import campbell
 from rotorstab.rotor import Rotor
 from rotorstab_timoshenko.assembly import BladeModel
 from rotorstab_timoshenko.modes import blade_modes

@@ -100,7 +100,7 @@ def _cmd_plugins(args: argparse.Namespace) -> int:
 
 
 def _cmd_provenance(args: argparse.Namespace) -> int:
-    from rotorstab.engine import provenance
+    from rotorstab.engine import prov_json, provenance
     from rotorstab.engine.results import open_dataset
 
     path = Path(args.file)
@@ -112,7 +112,7 @@ def _cmd_provenance(args: argparse.Namespace) -> int:
     except (OSError, ValueError) as exc:
         raise InputError(args.file, "", f"not a rotorstab netCDF file with provenance ({exc})") from None
     if args.prov_json:
-        print(json.dumps(provenance.to_prov_json(doc), indent=2, default=str))
+        print(json.dumps(prov_json.to_prov_json(doc), indent=2, default=str))
     elif args.json:
         print(json.dumps(doc, indent=2, default=str))
     else:
@@ -123,7 +123,6 @@ def _cmd_provenance(args: argparse.Namespace) -> int:
 def _cmd_modes(args: argparse.Namespace) -> int:
     import math
 
-    from rotorstab.engine.modes_command import modes
     from rotorstab.errors import UsageError
 
     # argparse takes "-1" and "nan" as numbers; without these checks they surfaced as "a bug" from numpy.
@@ -131,7 +130,45 @@ def _cmd_modes(args: argparse.Namespace) -> int:
         raise UsageError("--speeds", f"must be a whole number >= 2 (the speeds from 0 to --max-rpm), got {args.speeds}")
     if args.max_rpm is not None and not (math.isfinite(args.max_rpm) and args.max_rpm > 0):
         raise UsageError("--max-rpm", f"must be a finite number > 0 (rpm), got {args.max_rpm}")
-    return modes(args)
+    return _modes(args)
+
+
+def _modes(args: argparse.Namespace) -> int:
+    """``rotorstab modes FILE``: rotating natural frequencies and the Campbell diagram of a workflow's rotor.
+
+    Writes ``campbell.nc`` (frequency against rotor speed, with provenance) and ``campbell.png`` (1/rev to
+    6/rev lines, measured points from the rotor file) into the output directory and prints the frequencies
+    at the top speed; with ``--study DIR`` it writes the study product ``DIR/modes.nc`` instead
+    (:func:`rotorstab.engine.modes.study_modes`, what ``rotorstab run`` does when it assembles a study), e.g.
+    for a study directory made before ``modes.nc`` existed.
+    """
+    import numpy as np
+
+    from rotorstab.engine.campbell import default_rotor_speeds
+    from rotorstab.engine.modes import compute_modes, study_modes
+    from rotorstab.engine.results import write_dataset
+    from rotorstab.engine.workflow import load_workflow
+    from rotorstab.post.plots import campbell_plot, save_figure
+
+    wf = load_workflow(args.file)
+    if getattr(args, "study", None):
+        print(f"wrote {study_modes(wf, Path(args.study).resolve())}")
+        return 0
+    max_rpm = args.max_rpm or wf.condition.rotor_speed * 60 / (2 * np.pi)
+    # the same computation as the study product modes.nc (rotorstab.engine.modes), on this command's speeds
+    ds = compute_modes(wf, default_rotor_speeds(args.speeds, max_rpm), kind="campbell")
+    directory = Path(args.out).resolve() if args.out else wf.output_directory()
+    path = write_dataset(ds, directory / "campbell.nc")
+    png = save_figure(campbell_plot(ds, wf.rotor.measured_frequencies or None,
+                                    title=f"Campbell diagram, {wf.rotor.name}"), directory / "campbell.png")
+    top = ds.isel(rotor_speed=-1)
+    print(f"rotating natural frequencies at {float(top['rotor_speed_rpm']):.0f} rpm ({wf.rotor.name}):")
+    rev = float(top["rotor_speed"]) / (2 * np.pi)
+    for f, mode in sorted((f, str(m)) for m, f in zip(top["mode"].values, top["frequency"].values, strict=True)
+                          if np.isfinite(f)):
+        print(f"  {mode:10s} {f:8.2f} Hz  {f / rev if rev > 0 else np.nan:5.2f}/rev")
+    print(f"wrote {path} and {png}")
+    return 0
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -63,7 +63,7 @@ def rotorstab_figures(study: dict, case: float | None) -> dict:
     ----------
     study : dict
         The study's datasets by file name (``results``, ``identification``, ``structure``, ``trim``,
-        ``modes``; None for a file the study lacks), as :func:`rotorstab.engine.study.load_study` opens them.
+        ``modes``; None for a file the study lacks), as :func:`rotorstab.engine.study_files.load_study` opens them.
     case : float or None
         The sweep value of the case a single-case figure shows (None: the middle of the sweep, see
         :func:`rotorstab.post.poles.select_case`).

@@ -1,4 +1,4 @@
-"""Campbell diagram (core/rotorstab/post/campbell.py) with the Timoshenko plugin and with a generic solver."""
+"""Campbell diagram (core/rotorstab/engine/campbell.py) with the Timoshenko plugin and with a generic solver."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import xarray as xr
 
 from references.struct_references import rotating_flap_frobenius, uniform_rotor
 from rotorstab import StructuralSolver
-from rotorstab.post.campbell import campbell, default_rotor_speeds
+from rotorstab.engine.campbell import campbell, default_rotor_speeds
 from rotorstab.post.plots import campbell_plot, save_figure
 from rotorstab_timoshenko.plugin import TimoshenkoStructure
 

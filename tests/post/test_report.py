@@ -21,7 +21,7 @@ from test_figures import check_png, sharpe_two_cases, synthetic_results  # noqa:
 
 import rotorstab
 from rotorstab.engine.results import open_dataset
-from rotorstab.engine.study import load_study
+from rotorstab.engine.study_files import load_study
 
 REPORT = Path(__file__).resolve().parents[2] / "workflows" / "sharpe" / "report.py"
 

@@ -41,7 +41,7 @@ import numpy as np
 import xarray as xr
 
 from rotorstab.engine.modes import HOW_TO_MAKE
-from rotorstab.engine.study import load_study
+from rotorstab.engine.study_files import load_study
 from rotorstab.post import figures as fg
 from rotorstab.post import findings
 from rotorstab.post.findings import Finding, block_ratios

@@ -26,12 +26,12 @@ import xarray as xr
 
 from rotorstab.engine import provenance
 from rotorstab.engine.cache import _write_text_atomic, file_bytes_sha256, key_of
+from rotorstab.engine.campbell import campbell
 from rotorstab.engine.pipeline import named_files
 from rotorstab.engine.registry import get_registry
 from rotorstab.engine.results import open_dataset, write_dataset
 from rotorstab.engine.sweep import plugin_records
 from rotorstab.engine.workflow import Workflow
-from rotorstab.post.campbell import campbell
 
 __all__ = ["study_speeds", "modes_key_parts", "compute_modes", "study_modes", "MODES_FILE", "HOW_TO_MAKE"]
 
@@ -95,7 +95,7 @@ def compute_modes(workflow: Workflow, speeds: np.ndarray, kind: str = "modes") -
     Returns
     -------
     xarray.Dataset
-        :func:`rotorstab.post.campbell.campbell`'s dataset (``frequency`` (rotor_speed, mode) in Hz) and the
+        :func:`rotorstab.engine.campbell.campbell`'s dataset (``frequency`` (rotor_speed, mode) in Hz) and the
         attributes ``study_modes`` (JSON list of the workflow's ``identification.modes``),
         ``measured_frequencies`` (JSON, the rotor file's), ``operating_rotor_speed`` (rad/s).
     """

@@ -24,46 +24,16 @@ from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
 import xarray as xr
 
 from rotorstab.engine import steps
 from rotorstab.engine.provenance import engine_identity, now
 from rotorstab.engine.registry import get_registry
-from rotorstab.engine.steps import airfoil_identity, multiblade_structure, named_files
-from rotorstab.engine.workflow import Case
+from rotorstab.engine.steps import CaseContext, airfoil_identity, multiblade_structure, named_files
 from rotorstab.roles import Plugin
-from rotorstab.rotor import Rotor
 
 __all__ = ["CaseContext", "StepSpec", "step_specs", "case_complete", "key_parts", "execute", "run_step",
            "multiblade_structure", "named_files", "airfoil_identity"]
-
-
-@dataclass(frozen=True)
-class CaseContext:
-    """Everything a step needs besides upstream datasets (picklable, sent to workers)."""
-
-    rotor: Rotor
-    case: Case
-    models: dict[str, tuple[str, dict]]
-    plugin_versions: dict[str, str]
-    trim: dict
-    identification: dict
-    seed: int
-
-    def time_step(self) -> float:
-        """Time step (s) from the azimuth step (degree) at the case's rotor speed."""
-        return float(np.radians(self.identification.get("azimuth_step", 5.0)) / self.case.condition.rotor_speed)
-
-    def model_key(self, role: str) -> dict[str, Any]:
-        """What of a role's plugin enters a key: name, code identity (version, source hash), options, files."""
-        name, options = self.models[role]
-        key: dict[str, Any] = {"plugin": name, "version": self.plugin_versions[role],
-                               "source_sha256": get_registry().info(role, name).source_sha256, "options": options}
-        files = named_files(options)
-        if files:
-            key["files"] = files
-        return key
 
 
 @dataclass(frozen=True)

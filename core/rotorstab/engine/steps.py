@@ -25,21 +25,49 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from rotorstab import coleman
 from rotorstab.engine import marching
 from rotorstab.engine import trim as trim_module
 from rotorstab.engine.cache import file_bytes_sha256
+from rotorstab.engine.registry import get_registry
+from rotorstab.engine.workflow import Case
 from rotorstab.roles import Plugin
+from rotorstab.rotor import Rotor
 
-if TYPE_CHECKING:  # the context is made in pipeline, which reads this table
-    from rotorstab.engine.pipeline import CaseContext
-
-__all__ = ["Step", "STEPS", "step", "kind_of", "fanned_from", "named_files", "airfoil_identity",
+__all__ = ["CaseContext", "Step", "STEPS", "step", "kind_of", "fanned_from", "named_files", "airfoil_identity",
            "multiblade_structure"]
+
+@dataclass(frozen=True)
+class CaseContext:
+    """Everything a step needs besides upstream datasets (picklable, sent to workers)."""
+
+    rotor: Rotor
+    case: Case
+    models: dict[str, tuple[str, dict]]
+    plugin_versions: dict[str, str]
+    trim: dict
+    identification: dict
+    seed: int
+
+    def time_step(self) -> float:
+        """Time step (s) from the azimuth step (degree) at the case's rotor speed."""
+        return float(np.radians(self.identification.get("azimuth_step", 5.0)) / self.case.condition.rotor_speed)
+
+    def model_key(self, role: str) -> dict[str, Any]:
+        """What of a role's plugin enters a key: name, code identity (version, source hash), options, files."""
+        name, options = self.models[role]
+        key: dict[str, Any] = {"plugin": name, "version": self.plugin_versions[role],
+                               "source_sha256": get_registry().info(role, name).source_sha256, "options": options}
+        files = named_files(options)
+        if files:
+            key["files"] = files
+        return key
+
 
 #: ``compute(ctx, plugins, inputs, run)``: ``plugins`` maps each of the step's roles to its plugin instance.
 Compute = Callable[["CaseContext", Mapping[str, Plugin], Sequence[xr.Dataset], "int | None"], xr.Dataset]

@@ -39,11 +39,12 @@ from rotorstab.engine.lock import OutputLock
 from rotorstab.engine.progress import NullProgress, terminal_progress
 from rotorstab.engine.registry import get_registry
 from rotorstab.engine.results import dataset_hash, open_dataset, write_dataset
+from rotorstab.engine.study_files import concat_cases
 from rotorstab.engine.sweep import CaseOutcome, SweepReport, plugin_records, run_sweep
 from rotorstab.engine.workflow import CONDITION_UNITS, Workflow, load_workflow
 from rotorstab.errors import EnvironmentFault, UsageError, environment_fault
 
-__all__ = ["Study", "run", "assemble", "load_study", "cases_dataset", "STUDY_FILES"]
+__all__ = ["Study", "run", "assemble"]
 
 log = logging.getLogger("rotorstab")
 
@@ -134,32 +135,6 @@ def _sweep_coord(workflow: Workflow) -> tuple[str, np.ndarray, dict]:
     return name, values, {"units": unit, "long_name": name.replace("_", " ")}
 
 
-def _concat(datasets: list[xr.Dataset | None], name: str, values: np.ndarray, attrs: dict) -> xr.Dataset:
-    """Concatenate case datasets along the sweep coordinate ``name`` (``values``, ``attrs``); None cases become NaN."""
-    present = [d for d in datasets if d is not None]
-    if not present:
-        return xr.Dataset(coords={name: (name, values, attrs)})
-    # A dimension without a coordinate (e.g. a fitted pole count that differs between cases) gets an index,
-    # so that cases of different sizes align by position and pad with NaN.
-    datasets = [None if d is None else
-                d.assign_coords({k: np.arange(n) for k, n in d.sizes.items() if k not in d.indexes})
-                for d in datasets]
-    template = next(d for d in datasets if d is not None)
-    filled = []
-    for d in datasets:
-        if d is None:
-            d = xr.full_like(template.drop_vars([v for v in template.data_vars
-                                                 if template[v].dtype.kind not in "fc"]), np.nan)
-        filled.append(d.drop_attrs(deep=False).drop_encoding())  # padded ints become floats
-    out = xr.concat(filled, dim=name, join="outer", coords="minimal", compat="override",
-                    combine_attrs="drop_conflicts")
-    out = out.assign_coords({name: (name, values, attrs)})
-    for var in out.data_vars:  # concat drops nothing, but keep attrs from the template
-        if var in template:
-            out[var].attrs = dict(template[var].attrs)
-    return out
-
-
 def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[str, Path]:
     """Write results.nc, identification.nc, structure.nc and trim.nc from the case files."""
     reg = get_registry()
@@ -188,7 +163,7 @@ def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[s
 
     for kind, cases in (("results", stab), ("identification", by_step["identification"]),
                         ("structure", by_step["structure"]), ("trim", by_step["trim"])):
-        ds = _concat(cases, *_sweep_coord(workflow))
+        ds = concat_cases(cases, *_sweep_coord(workflow))
         ds["case_status"] = ((name,), status, {"units": "1", "long_name": "case status (ok or failed)"})
         ds["case_error"] = ((name,), errors, {"units": "1", "long_name": "error of a failed case"})
         ds["case_traceback"] = ((name,), np.array([o.traceback for o in report.outcomes]),
@@ -326,98 +301,3 @@ def _assemble(wf: Workflow, directory: Path, report: SweepReport) -> dict[str, P
 def failure_summary(outcomes: list[CaseOutcome]) -> str:
     """One line per failed case."""
     return "\n".join(f"  {o.case.label}: step {o.failed_step}: {o.error}" for o in outcomes if o.status != "ok")
-
-
-# --------------------------------------------------------------------------- reading a study back
-
-#: name of an assembled file -> the case step it is made of
-STUDY_FILES = {"results": "stability", "identification": "identification", "structure": "structure", "trim": "trim"}
-
-
-def _case_of(ds: xr.Dataset) -> tuple[str, float] | None:
-    """(sweep parameter, value) of a case file, from its provenance; None for anything else."""
-    try:
-        case = provenance.read(ds)["case"]
-        return str(case["parameter"]), float(case["value"])
-    except Exception:  # no case record: not a case file
-        return None
-
-
-def cases_dataset(directory: str | Path, step: str) -> xr.Dataset | None:
-    """Concatenate the per-case step files ``directory/cases/*/<step>.nc`` along the sweep.
-
-    The fallback when an assembled file (``identification.nc``, ...) is missing (an interrupted
-    assembly): the same concatenation as :func:`assemble`, of the cases that have the step, with every
-    case ``ok``.  The first case's provenance, workflow text and revision stand for the study's.
-
-    Returns
-    -------
-    xarray.Dataset or None
-        None without any readable case file of the step.
-    """
-    found: list[tuple[float, xr.Dataset]] = []
-    param = None
-    for path in sorted(Path(directory, "cases").glob(f"*/{step}.nc")):
-        try:
-            ds = open_dataset(path)
-        except Exception:  # a broken cache file: skip that case
-            log.warning("cannot read %s", path)
-            continue
-        cv = _case_of(ds)
-        if cv is not None:
-            param = cv[0]
-            found.append((cv[1], ds))
-    if not found or param is None:
-        return None
-    found.sort(key=lambda x: x[0])
-    values = np.array([v for v, _ in found])
-    attrs = {"units": CONDITION_UNITS[param][0] if param in CONDITION_UNITS else "",
-             "long_name": param.replace("_", " ")}
-    out = _concat([ds for _, ds in found], param, values, attrs)
-    out["case_status"] = ((param,), np.array(["ok"] * values.size), {"units": "1", "long_name": "case status"})
-    out.attrs.update({k: v for k, v in found[0][1].attrs.items()
-                      if k in ("provenance", "workflow_text", "source_revision", "rotorstab_version")})
-    return out
-
-
-def _open_or_none(path: Path) -> xr.Dataset | None:
-    if not path.exists():
-        return None
-    try:
-        return open_dataset(path)
-    except Exception:  # an unreadable file is rebuilt from the case files (or left out)
-        log.warning("cannot read %s", path, exc_info=True)
-        return None
-
-
-def load_study(directory: str | Path, files: dict[str, Path] | None = None) -> dict[str, xr.Dataset | None]:
-    """Open the result files of a study directory: ``results``, ``identification``, ``structure``, ``trim``
-    and ``modes``.
-
-    An assembled file that is missing or unreadable is rebuilt from the per-case step files
-    (:func:`cases_dataset`), with a warning; None if that fails too.  ``modes`` is None for a study
-    made before ``modes.nc`` existed (:data:`rotorstab.engine.modes.HOW_TO_MAKE`).
-
-    Parameters
-    ----------
-    directory : path
-        The study's output directory.
-    files : dict, optional
-        Name -> path overriding ``<directory>/<name>.nc``.
-    """
-    directory = Path(directory)
-    files = dict(files or {})
-    out: dict[str, xr.Dataset | None] = {}
-    for name, step in STUDY_FILES.items():
-        ds = _open_or_none(Path(files.get(name, directory / f"{name}.nc")))
-        if ds is None:
-            try:
-                ds = cases_dataset(directory, step)
-            except Exception as exc:  # the fallback is best effort
-                log.warning("cannot rebuild %s from the case files: %s", name, exc)
-                ds = None
-            if ds is not None:
-                log.warning("%s.nc missing: rebuilt from the case files", name)
-        out[name] = ds
-    out["modes"] = _open_or_none(Path(files.get("modes", directory / "modes.nc")))
-    return out

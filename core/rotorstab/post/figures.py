@@ -27,6 +27,7 @@ from typing import Any
 
 import xarray as xr
 
+from rotorstab.engine.study_files import load_study
 from rotorstab.post.plots import (
     campbell_plot,
     induced_velocity_plot,
@@ -94,7 +95,7 @@ def core_figures(data: Mapping[str, xr.Dataset | None], *, case: float | None = 
     Parameters
     ----------
     data : mapping
-        The study's datasets (:func:`rotorstab.engine.study.load_study`).
+        The study's datasets (:func:`rotorstab.engine.study_files.load_study`).
     case : float, optional
         Sweep value of the single-case figures.
     radius : float, optional
@@ -222,8 +223,6 @@ def study_figures(workflow: Any, directory: str | Path, files: dict[str, Path]) 
         Figure name (``fig02_campbell``, ...) -> PNG path, for the figures drawn.
     """
     import matplotlib
-
-    from rotorstab.engine.study import load_study
 
     matplotlib.use("Agg", force=False)
     data = load_study(Path(directory), {k: v for k, v in files.items() if not k.startswith("fig")})

@@ -249,7 +249,7 @@ class TimoshenkoStructure(StructuralSolver):
                     n_modes: int | None = None) -> tuple[np.ndarray, list[list[str]]]:
         """Natural frequencies (Hz) and labels at many rotor speeds (rad/s), undeformed blade.
 
-        The fast path of :func:`rotorstab.post.campbell.campbell` (one model, one
+        The fast path of :func:`rotorstab.engine.campbell.campbell` (one model, one
         eigen-solution per speed).
         """
         from .modes import blade_modes

@@ -1,7 +1,7 @@
 """Drawing of the study's results: every plot takes datasets, draws, and returns a matplotlib ``Figure``.
 
 The plot functions never compute a model nor call a plugin: the analysis is in
-:mod:`rotorstab.post.poles` and :mod:`rotorstab.post.campbell`, the data in the result files.  Each takes
+:mod:`rotorstab.post.poles` and :mod:`rotorstab.engine.campbell`, the data in the result files.  Each takes
 an optional ``ax=`` (an ``Axes``, or a sequence of them for a figure of several panels) to draw into a
 figure of the caller's; without it a new :class:`matplotlib.figure.Figure` is made (no pyplot, no GUI
 backend: safe in worker processes).  :func:`save_figure` writes a figure to a PNG file.

@@ -35,7 +35,7 @@ def _measured_points(ax: Any, measured: dict, colors: dict[str, str]) -> None:
 
 def campbell_plot(ds: xr.Dataset, measured: dict | None = None, max_per_rev: int = 6, title: str | None = None,
                   ax: Any = None) -> Any:
-    """Campbell diagram of a :func:`rotorstab.post.campbell.campbell` dataset.
+    """Campbell diagram of a :func:`rotorstab.engine.campbell.campbell` dataset.
 
     Parameters
     ----------
