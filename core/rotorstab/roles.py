@@ -32,6 +32,7 @@ import numpy as np
 import xarray as xr
 
 from rotorstab.kinematics import OperatingCondition, SectionLoads, SectionMotion
+from rotorstab.option_defaults import apply_defaults
 from rotorstab.rotor import Rotor
 
 __all__ = [
@@ -123,9 +124,6 @@ class Plugin(abc.ABC):
             A new mapping in the schema's order (then any others), defaults deep-copied, so that a plugin
             may change its options without changing the schema.
         """
-        # the engine's schema helper, imported on use: the plugin API does not load the engine on import
-        from rotorstab.engine.schema import apply_defaults
-
         defaults = apply_defaults(cls.options_schema, {})
         return apply_defaults(cls.options_schema, {**defaults, **(options or {})})
 

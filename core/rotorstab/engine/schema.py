@@ -7,7 +7,6 @@ path, the line where the YAML parser knows it, and what is expected.
 
 from __future__ import annotations
 
-import copy
 import difflib
 import math
 from collections.abc import Callable, Iterable
@@ -16,6 +15,7 @@ from typing import Any
 import jsonschema
 
 from rotorstab.errors import InputError
+from rotorstab.option_defaults import apply_defaults
 
 __all__ = ["apply_defaults", "validate", "key_path", "did_you_mean", "check_finite", "line_of"]
 
@@ -28,17 +28,6 @@ _TYPE_NAMES = {
     "boolean": "true or false",
     "null": "null",
 }
-
-
-def apply_defaults(schema: dict[str, Any], data: dict[str, Any]) -> dict[str, Any]:
-    """Return ``data`` with the ``default`` of every absent property filled in (recursively)."""
-    out = copy.deepcopy(data)
-    for key, sub in schema.get("properties", {}).items():
-        if key not in out and "default" in sub:
-            out[key] = copy.deepcopy(sub["default"])
-        if isinstance(out.get(key), dict) and sub.get("type") == "object":
-            out[key] = apply_defaults(sub, out[key])
-    return out
 
 
 def key_path(parts: Iterable[Any]) -> str:
