@@ -261,3 +261,16 @@ def test_previous_release_table(tmp_path):
     assert lines[0] == "made by release 0.1 why it moved"
     assert lines[5] == "| 1 | 2.000 | 2.500 | +25.0 |"
     assert lines[6] == "| 2 | - | 3.000 | - |"
+
+
+def test_run_wall_time_and_executor_come_from_the_provenance_not_the_log(toy_dir, tmp_path):
+    # reference: the sweep's own record, written into results.nc when the study was assembled
+    d = tmp_path / "study"
+    shutil.copytree(toy_dir, d)
+    (d / "rotorstab.log").unlink()
+    results = open_dataset(d / "results.nc")
+    run = json.loads(results.attrs["provenance"])["run"]
+    t = rp.run_times(d, results)
+    assert t["wall"] == run["sweep_wall_time"] > 0
+    assert t["executor"] == run["executor"] and t["executor"]
+    assert run["steps_computed"] + run["steps_reused"] == t["computed"] + t["reused"]

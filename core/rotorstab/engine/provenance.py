@@ -175,7 +175,8 @@ def _plugin_identities(plugins: dict[str, dict]) -> dict[str, dict]:
 
 
 def document(workflow: Any, *, kind: str, steps: list[dict], plugins: dict[str, dict],
-             case: dict | None = None, upstream: dict[str, str] | None = None) -> dict[str, Any]:
+             case: dict | None = None, upstream: dict[str, str] | None = None,
+             run: dict | None = None) -> dict[str, Any]:
     """The provenance document of one dataset.
 
     Parameters
@@ -196,6 +197,9 @@ def document(workflow: Any, *, kind: str, steps: list[dict], plugins: dict[str, 
         The case (label, parameter, value, condition in SI).
     upstream : dict, optional
         Name -> content hash of the datasets this one was computed from.
+    run : dict, optional
+        For an assembled file: the sweep that made it (``executor``, ``sweep_wall_time`` (s),
+        ``steps_computed``, ``steps_reused``).
     """
     return {
         "kind": kind,
@@ -210,6 +214,7 @@ def document(workflow: Any, *, kind: str, steps: list[dict], plugins: dict[str, 
         "case": case,
         "steps": steps,
         "upstream": upstream or {},
+        **({"run": run} if run is not None else {}),
     }
 
 

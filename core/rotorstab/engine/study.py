@@ -157,6 +157,8 @@ def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[s
     upstream = {f"{o.case.label}/{s}": dataset_hash(d)
                 for o, *ds in zip(report.outcomes, *by_step.values(), strict=True)
                 for s, d in zip(by_step, ds, strict=True) if d is not None}
+    run = {"executor": report.executor, "sweep_wall_time": round(float(report.wall_time), 3),
+           "steps_computed": report.computed, "steps_reused": report.reused}
     name, values, _ = _sweep_coord(workflow)
     status = np.array([o.status for o in report.outcomes])
     errors = np.array([o.error for o in report.outcomes])
@@ -168,7 +170,7 @@ def assemble(workflow: Workflow, directory: Path, report: SweepReport) -> dict[s
         ds["case_error"] = ((name,), errors, {"units": "1", "long_name": "error of a failed case"})
         ds["case_traceback"] = ((name,), np.array([o.traceback for o in report.outcomes]),
                                 {"units": "1", "long_name": "traceback of a failed case"})
-        doc = provenance.document(workflow, kind=kind, steps=steps, plugins=plugins, upstream=upstream)
+        doc = provenance.document(workflow, kind=kind, steps=steps, plugins=plugins, upstream=upstream, run=run)
         ds = provenance.attach(ds, doc, workflow.text, f"rotorstab {kind}: {workflow.name}")
         files[kind] = write_dataset(ds, directory / f"{kind}.nc")
     _add_modes(workflow, directory, files)

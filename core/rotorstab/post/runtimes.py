@@ -3,9 +3,9 @@
 Every step record (``provenance.steps`` of ``results.nc``, or of each case file ``cases/<case>/<step>.nc``)
 carries the step's wall time; a reused (cached) step's record in ``results.nc`` carries none, and its time
 is read from the case file that holds the step, i.e. the run that computed it.  The wall time of the
-whole run and its executor are not in any result file (they are known only after the files are
-written): they are read from the run's log ``rotorstab.log``, its ``run ... on EXECUTOR`` and
-``finished in S s`` lines, when present.
+sweep and its executor are in the ``run`` record of the assembled files' provenance; a study assembled
+before that record existed has them only in its log ``rotorstab.log`` (its ``run ... on EXECUTOR`` and
+``finished in S s`` lines), which is read then.
 """
 
 from __future__ import annotations
@@ -92,10 +92,11 @@ def run_times(directory: str | Path, results: xr.Dataset | None = None) -> dict[
     Returns
     -------
     dict
-        ``by_step`` {step kind (the response runs as one, ``response``): [total s, count]}, ``total`` (s, sum
-        over steps), ``computed`` and ``reused`` step counts, ``wall`` (s, see :func:`log_wall_time`, or None),
-        ``cases`` (number of cases), ``executor`` (from the log), ``machine`` (host and platform of the
-        provenance, cpu count of this machine).
+        ``by_step`` {step kind (the response runs as one, ``response``): [total s, count]}, ``total``
+        (s, sum over steps), ``computed`` and ``reused`` step counts, ``wall`` (s: the sweep's, from the
+        provenance ``run`` record, else the run's from the log, :func:`log_wall_time`; or None),
+        ``cases`` (number of cases), ``executor``, ``machine`` (host and platform of the provenance,
+        cpu count of this machine).
     """
     directory = Path(directory)
     by_step: dict[str, list[float]] = {}
@@ -111,7 +112,8 @@ def run_times(directory: str | Path, results: xr.Dataset | None = None) -> dict[
         entry = by_step.setdefault("response" if step.startswith("response") else step, [0.0, 0])
         entry[0] += _wall(directory, rec)
         entry[1] += 1
-    wall, executor = log_wall_time(directory)
+    run = _provenance(results).get("run")
+    wall, executor = (run.get("sweep_wall_time"), run.get("executor")) if run else log_wall_time(directory)
     env = _provenance(results).get("environment") or {}
     machine = f"{env.get('host', '?')}, {env.get('platform', '?')}, {os.cpu_count()} cpus (the reporting machine)"
     return {"by_step": by_step, "total": sum(v[0] for v in by_step.values()), "computed": computed,
