@@ -57,7 +57,7 @@ def rotorstab_figures(study: dict, case: float | None) -> dict:
     """Offer figures of a study: ``{name: factory}``, each factory a callable without arguments returning a
     :class:`matplotlib.figure.Figure`.
 
-    Called by :func:`rotorstab.post.figures.figure_jobs` on every registered plugin module with
+    Called by :func:`rotorstab.post.figures.figure_jobs` on every registered plugin module.
 
     Parameters
     ----------
