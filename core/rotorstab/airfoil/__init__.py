@@ -4,7 +4,11 @@ A polar file (format in ``docs/airfoil.md``, :mod:`rotorstab.airfoil.file_format
 holds one or more tables of ``alpha (degree), cl, cd, cm`` covering
 -180..180 degree, each at one Reynolds number.  :func:`load_polar` resolves
 a bare name (``"naca0012"``) to a file shipped in :mod:`rotorstab.data` and
-anything else to a path; :func:`resolve_airfoil` makes the path of a rotor
+anything else to a path, and reads the file in whichever of three formats its contents are
+(:func:`polar_format`): the project's own (:mod:`rotorstab.airfoil.file_format`), a C81 table
+(:mod:`rotorstab.airfoil.c81`) or an OpenFAST AeroDyn airfoil file (:mod:`rotorstab.airfoil.aerodyn`);
+a malformed file is one :class:`~rotorstab.airfoil.errors.PolarFileError` naming the file and line;
+:func:`resolve_airfoil` makes the path of a rotor
 file's ``airfoil:`` absolute against the folder of that rotor file, so that
 a study does not depend on the directory it is run from.  A mapping instead
 of a name holds the parameters of an analytic airfoil
@@ -19,12 +23,14 @@ MACH_LIMIT``).
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from rotorstab.airfoil.aerodyn import looks_like_aerodyn, parse_aerodyn
 from rotorstab.airfoil.analytic import (
     ANALYTIC_REYNOLDS,
     ANALYTIC_STALL_BLEND_DEG,
@@ -32,10 +38,13 @@ from rotorstab.airfoil.analytic import (
     analytic_key,
     analytic_polar,
 )
+from rotorstab.airfoil.c81 import looks_like_c81, parse_c81
+from rotorstab.airfoil.errors import PolarFileError
 from rotorstab.airfoil.file_format import parse_polar
 from rotorstab.airfoil.table import MACH_LIMIT, Polar, prandtl_glauert_factor
 
 __all__ = ["Polar", "analytic_polar", "load_polar", "parse_polar", "prandtl_glauert_factor", "resolve_airfoil",
+           "parse_c81", "parse_aerodyn", "parse_polar_text", "polar_format", "PolarFileError", "POLAR_FORMATS",
            "MACH_LIMIT", "ANALYTIC_STEP_DEG", "ANALYTIC_STALL_BLEND_DEG", "ANALYTIC_REYNOLDS"]
 
 
@@ -51,13 +60,84 @@ def _load_cached(path: str) -> Polar:
     the cache key of the study, which holds the file's contents, already said the polar had changed.
     """
     p = Path(path)
-    text = p.read_text()
-    return _parse_cached(text, p.stem)
+    try:
+        text = p.read_text()
+    except UnicodeDecodeError as exc:
+        raise PolarFileError(path, f"not a text file ({exc.reason} at byte {exc.start})") from None
+    return _parse_cached(text, p.stem, path)
 
 
 @lru_cache(maxsize=32)
-def _parse_cached(text: str, name: str) -> Polar:
-    return parse_polar(text, name=name)
+def _parse_cached(text: str, name: str, file: str) -> Polar:
+    return parse_polar_text(text, name=name, file=file)
+
+
+#: The polar file formats :func:`load_polar` reads, by the name :func:`polar_format` gives.
+POLAR_FORMATS = ("rotorstab", "c81", "aerodyn")
+
+#: ``line N: what`` of the project's own parser, turned into the file:line of a PolarFileError.
+_LINE_PREFIX = re.compile(r"^line (\d+): (.*)$", re.DOTALL)
+
+
+def polar_format(text: str, file: str = "") -> str:
+    """The format of a polar file, from its contents (and a ``.c81`` suffix).
+
+    An ``N  NumTabs`` keyword line marks an AeroDyn airfoil file; a first line of a 30-character title
+    followed by six 2-digit counts (columns 31-42) marks a C81 table, as does the suffix ``.c81``;
+    anything else is the project's own format (``docs/airfoil.md``).
+
+    Parameters
+    ----------
+    text : str
+        The file's contents.
+    file : str
+        The file name (only its suffix is looked at).
+
+    Returns
+    -------
+    str
+        One of :data:`POLAR_FORMATS`.
+    """
+    if Path(file).suffix.lower() == ".c81":
+        return "c81"
+    if looks_like_aerodyn(text):
+        return "aerodyn"
+    if looks_like_c81(text):
+        return "c81"
+    return "rotorstab"
+
+
+def parse_polar_text(text: str, name: str = "airfoil", file: str = "<text>") -> Polar:
+    """Parse a polar file's text in the format :func:`polar_format` detects.
+
+    Parameters
+    ----------
+    text : str
+        The file's contents.
+    name : str
+        Airfoil name where the file gives none (the file's stem, for :func:`load_polar`).
+    file : str
+        The file name the errors give.
+
+    Raises
+    ------
+    PolarFileError
+        ``FILE:LINE: what is wrong`` for a malformed file, whatever its format.
+    """
+    fmt = polar_format(text, file)
+    if fmt == "c81":
+        return parse_c81(text, name=name, file=file)
+    if fmt == "aerodyn":
+        return parse_aerodyn(text, name=name, file=file)
+    try:
+        return parse_polar(text, name=name)
+    except PolarFileError:
+        raise
+    except ValueError as exc:  # the own format's parser says "line N: ..." without the file
+        match = _LINE_PREFIX.match(str(exc))
+        if match:
+            raise PolarFileError(file, match.group(2), int(match.group(1))) from None
+        raise PolarFileError(file, str(exc)) from None
 
 
 def _shipped_names() -> list[str]:
@@ -105,7 +185,8 @@ def load_polar(name_or_path: str | Mapping[str, Any]) -> Polar:
     """Load a polar by shipped name (``"naca0012"``), by file path, or build an analytic one.
 
     A name without a directory part or suffix is looked up as
-    ``<name>.dat`` in :mod:`rotorstab.data`; any other string is a path.  A
+    ``<name>.dat`` in :mod:`rotorstab.data`; any other string is a path, read in the format its
+    contents are (:func:`polar_format`: the project's own, C81 or AeroDyn).  A
     mapping holds the parameters of :func:`analytic_polar` (the ``airfoil:``
     mapping of a rotor file: ``lift_slope``, ``cd0``, optional ``cm0``,
     ``alpha0``, ``stall_angle``, ``name``).  Results are cached: equal inputs
@@ -115,6 +196,9 @@ def load_polar(name_or_path: str | Mapping[str, Any]) -> Polar:
     ------
     FileNotFoundError
         Naming the shipped airfoils when a string resolves to neither.
+    PolarFileError
+        ``FILE:LINE: what is wrong`` for a malformed file (an :class:`rotorstab.errors.InputError` and a
+        ``ValueError``).
     ValueError
         For a mapping with unknown, missing or out-of-range parameters.
     """
