@@ -113,7 +113,7 @@ class _Reader:
         return start, mach
 
     def table(self, n_mach: int, n_alpha: int, name: str) -> tuple[list[int], np.ndarray]:
-        """``n_alpha`` rows ``alpha, value at each Mach``: each row's first line, the array ``(n_alpha, 1 + n_mach)``."""
+        """``n_alpha`` rows ``alpha, value per Mach``: each row's first line, the array ``(n_alpha, 1 + n_mach)``."""
         rows, starts = [], []
         for r in range(n_alpha):
             what = f"{name} row {r + 1} of {n_alpha}"
