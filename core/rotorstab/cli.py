@@ -171,6 +171,39 @@ def _modes(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    """``rotorstab export RESULTS.nc --csv OUT.csv --netcdf OUT.nc``: frequency and damping per point and mode."""
+    from rotorstab.engine.results import open_dataset
+    from rotorstab.errors import UsageError
+    from rotorstab.post.export import mode_dataset, write_csv, write_netcdf
+
+    if not (args.csv or args.netcdf):
+        raise UsageError("export", "give --csv OUT.csv and/or --netcdf OUT.nc")
+    if not Path(args.file).is_file():
+        raise InputError(args.file, "", "file not found")
+    try:
+        results = open_dataset(args.file)
+    except (OSError, ValueError) as exc:
+        raise InputError(args.file, "", f"not a netCDF results file ({exc})") from None
+    try:
+        table = mode_dataset(results, system=args.system, aero_states=args.aero_states)
+    except KeyError as exc:
+        raise InputError(args.file, "", str(exc).strip("'\"")) from None
+    written = []
+    if args.csv:
+        written.append(str(write_csv(table, args.csv, results, unlabelled=args.unlabelled)))
+    if args.netcdf:
+        written.append(str(write_netcdf(table, args.netcdf)))
+    dim = table.attrs["sweep_parameter"]
+    left = table.attrs["unlabelled_poles"]
+    note = "" if args.unlabelled or not left else f"; {left} pole(s) without a label left out (--unlabelled lists them)"
+    failed = table.attrs["failed_cases"]
+    note += f"; {failed} failed case(s) left out" if failed else ""
+    print(f"{table.sizes['mode']} mode(s) at {table.sizes[dim]} operating point(s) of {dim}{note}; "
+          f"wrote {' and '.join(written)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotorstab", description="Rotor aeroelastic stability.")
     from rotorstab import __version__
@@ -210,6 +243,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--study", metavar="DIR",
                    help="write the study product DIR/modes.nc (as `rotorstab run` does) instead of campbell.nc")
     p.set_defaults(func=_cmd_modes)
+
+    p = sub.add_parser("export", help="frequency and damping per operating point and mode, as CSV and/or netCDF")
+    p.add_argument("file", help="a study's results.nc")
+    p.add_argument("--csv", metavar="OUT.csv", help="one row per operating point and mode")
+    p.add_argument("--netcdf", metavar="OUT.nc", help="dimensions (operating point, mode), CF attributes")
+    p.add_argument("--system", default="complete", choices=["complete", "collective", "differential", "structural"],
+                   help="whose poles (default: the complete system)")
+    p.add_argument("--aero-states", action="store_true",
+                   help="keep the identified aerodynamics' hidden states (labels aero<k>)")
+    p.add_argument("--unlabelled", action="store_true", help="list poles without a label in the CSV (empty mode)")
+    p.set_defaults(func=_cmd_export)
 
     return parser
 

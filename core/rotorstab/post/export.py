@@ -1,0 +1,233 @@
+"""Frequency and damping per operating point and mode, for the tools people compare in (CSV, CF netCDF).
+
+Compute only, as the rest of :mod:`rotorstab.post`: :func:`mode_dataset` takes an assembled
+``results.nc`` (as opened by :func:`rotorstab.open_results`) and returns a plain dataset; the writers
+:func:`write_csv` and :func:`write_netcdf` put it into a file.  ``rotorstab export`` is the command line.
+
+What is exported:
+
+* the successful cases of the sweep (failed cases are left out: they have no poles);
+* one mode per label: the stability plugin's ``track_label`` (modes followed along the sweep by their
+  shapes) where the file has it, else ``mode_label``.  Where a label occurs on several poles of one case
+  the first is taken, as :func:`rotorstab.post.poles.lag_poles` does;
+* without ``aero_states`` the hidden states of the identified aerodynamics (labels ``aero<k>``) are left
+  out: they are no structural mode another tool has;
+* poles without a label (``""`` or ``"nan"``) are left out of the dataset (it has no mode to put them
+  under); the CSV lists them, with an empty mode label, only with ``unlabelled=True``.  The padding of
+  a results file (poles with NaN values) is never exported.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from rotorstab.post.poles import ok_cases, sweep_dim, system_prefix
+
+__all__ = ["mode_dataset", "write_csv", "write_netcdf", "rotor_speed_rpm", "csv_header", "QUANTITIES"]
+
+#: Exported quantities: variable -> (units, long name, CSV column).
+QUANTITIES: dict[str, tuple[str, str, str]] = {
+    "frequency": ("Hz", "aeroelastic frequency Im(lambda)/2pi", "frequency_Hz"),
+    "decay_rate": ("1/s", "aeroelastic decay rate -Re(lambda)", "decay_rate_1/s"),
+    "damping_ratio": ("1", "aeroelastic damping ratio -Re(lambda)/|lambda|", "damping_ratio"),
+}
+
+
+def _labelled(label: str) -> bool:
+    return label not in ("", "nan", "None")
+
+
+def _label_variable(results: xr.Dataset, system: str) -> str:
+    p = system_prefix(system)
+    for name in (f"{p}track_label", f"{p}mode_label"):
+        if name in results:
+            return name
+    raise KeyError(f"the results have no {p}track_label or {p}mode_label: not a rotorstab results file?")
+
+
+def rotor_speed_rpm(results: xr.Dataset) -> np.ndarray:
+    """The rotor speed (rpm) of each case of an assembled results file.
+
+    The sweep coordinate itself when the sweep is over ``rotor_speed`` (typed in rpm), else the
+    workflow's ``condition.rotor_speed`` (rpm), read from the ``workflow_text`` attribute the run stores;
+    NaN where neither is there.
+    """
+    dim = sweep_dim(results)
+    n = results.sizes.get(dim, 1) if dim else 1
+    if dim == "rotor_speed" and dim in results.coords:
+        return np.asarray(results[dim].values, dtype=float)
+    try:
+        doc = yaml.safe_load(str(results.attrs.get("workflow_text", ""))) or {}
+        value = float(doc["condition"]["rotor_speed"])
+    except (yaml.YAMLError, KeyError, TypeError, ValueError):
+        value = math.nan
+    return np.full(n, value)
+
+
+def mode_dataset(results: xr.Dataset, system: str = "complete", aero_states: bool = False) -> xr.Dataset:
+    """Frequency, decay rate and damping ratio per operating point and labelled mode.
+
+    Parameters
+    ----------
+    results : xarray.Dataset
+        An assembled ``results.nc``.
+    system : str
+        ``complete`` (default), ``collective``, ``differential`` or ``structural``: which system's poles.
+    aero_states : bool
+        Keep the identified aerodynamics' hidden states (labels ``aero<k>``).
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions (sweep parameter, ``mode``): the sweep coordinate with its units, ``mode`` (string
+        labels, ordered by median frequency), ``rotor_speed`` (rpm) along the sweep; ``frequency`` (Hz),
+        ``decay_rate`` (1/s), ``damping_ratio`` (1), float64, NaN where a mode has no pole in a case;
+        CF-style attributes.  ``unlabelled_poles`` (attribute) counts the poles left out for want of a label.
+    """
+    p = system_prefix(system)
+    lab_var = _label_variable(results, system)
+    res = ok_cases(results)
+    speed = rotor_speed_rpm(res)
+    dim = sweep_dim(res)
+    if dim is None:  # a single case: a sweep of one
+        res = res.expand_dims("case")
+        dim = "case"
+    labels = np.asarray(res[lab_var].values).astype(str)
+    values = {q: np.asarray(res[f"{p}{q}"].values, dtype=float) for q in QUANTITIES}
+    n_case = labels.shape[0]
+    names = sorted({s for s in labels.ravel() if _labelled(s)})
+    if not aero_states:
+        names = [s for s in names if not (s.startswith("aero") and s[4:].isdigit())]
+    out = {q: np.full((n_case, len(names)), np.nan) for q in QUANTITIES}
+    for j, name in enumerate(names):
+        for k in range(n_case):
+            hit = np.flatnonzero(labels[k] == name)
+            if hit.size:
+                for q in QUANTITIES:
+                    out[q][k, j] = values[q][k, hit[0]]
+    with np.errstate(all="ignore"):
+        median = [np.nanmedian(out["frequency"][:, j]) if np.isfinite(out["frequency"][:, j]).any() else np.inf
+                  for j in range(len(names))]
+    order = sorted(range(len(names)), key=lambda j: (median[j], names[j]))
+    names = [names[j] for j in order]
+    finite = np.isfinite(values["frequency"])
+    unlabelled = int(np.sum(finite & ~np.vectorize(_labelled, otypes=[bool])(labels))) if labels.size else 0
+    coords: dict[str, Any] = {
+        dim: (dim, np.asarray(res[dim].values) if dim in res.coords else np.arange(n_case),
+              dict(res[dim].attrs) if dim in res.coords else {"long_name": "case index"}),
+        "mode": ("mode", np.array(names, dtype=str), {"long_name": f"mode label ({lab_var})"}),
+        "rotor_speed": (dim, speed, {"units": "rpm", "long_name": "rotor speed"}),
+    }
+    if dim == "rotor_speed":
+        del coords["rotor_speed"]  # the sweep coordinate is the rotor speed
+    data = {q: ((dim, "mode"), out[q][:, order], {"units": u, "long_name": ln, "_FillValue": np.nan})
+            for q, (u, ln, _) in QUANTITIES.items()}
+    ds = xr.Dataset(data, coords=coords)
+    ds.attrs = {
+        "Conventions": "CF-1.10",
+        "title": f"rotorstab frequency and damping per operating point and mode ({system} system)",
+        "source": str(results.attrs.get("source", "rotorstab")),
+        "history": str(results.attrs.get("history", "")),
+        "sweep_parameter": dim,
+        "system": system,
+        "label_variable": lab_var,
+        "aero_states": int(aero_states),
+        "unlabelled_poles": unlabelled,
+        "failed_cases": int(results.sizes.get(dim, n_case) - n_case) if dim in results.dims else 0,
+        "comment": "NaN: the mode has no pole in that case; poles without a label are not included",
+    }
+    return ds
+
+
+def _unit_suffix(da: xr.DataArray) -> str:
+    u = str(da.attrs.get("units", ""))
+    return {"degree": "deg", "": "", "1": ""}.get(u, u)
+
+
+def csv_header(table: xr.Dataset) -> list[str]:
+    """The CSV columns of :func:`write_csv`: sweep value with its unit, rotor speed, mode, the quantities."""
+    dim = str(table.attrs.get("sweep_parameter", table["frequency"].dims[0]))
+    unit = _unit_suffix(table[dim]) if dim in table.coords else ""
+    head = [f"{dim}_{unit}" if unit else dim]
+    if dim != "rotor_speed":
+        head.append("rotor_speed_rpm")
+    return head + ["mode"] + [col for _, _, col in QUANTITIES.values()]
+
+
+def write_csv(table: xr.Dataset, path: str | Path, results: xr.Dataset | None = None,
+              unlabelled: bool = False) -> Path:
+    """Write :func:`mode_dataset` as CSV: one row per operating point and mode with a pole there.
+
+    Parameters
+    ----------
+    table : xarray.Dataset
+        The output of :func:`mode_dataset`.
+    path : str or Path
+        The CSV file (written whole, then renamed into place).
+    results : xarray.Dataset, optional
+        The results ``table`` was made from; needed with ``unlabelled``.
+    unlabelled : bool
+        Also list the poles without a label, with an empty mode label, after each case's labelled modes.
+
+    Returns
+    -------
+    Path
+        ``path``.  Numbers are written with ``repr`` (they read back exactly); a mode absent in a case has
+        no row.
+    """
+    dim = str(table.attrs.get("sweep_parameter", table["frequency"].dims[0]))
+    sweep = np.asarray(table[dim].values)
+    speed = np.asarray(table["rotor_speed"].values) if "rotor_speed" in table.coords else sweep
+    extra: dict[int, list[list[float]]] = {}
+    if unlabelled:
+        if results is None:
+            raise ValueError("write_csv(unlabelled=True) needs the results the table was made from")
+        res = ok_cases(results)
+        if sweep_dim(res) is None:
+            res = res.expand_dims("case")
+        p = system_prefix(str(table.attrs.get("system", "complete")))
+        labels = np.asarray(res[str(table.attrs["label_variable"])].values).astype(str)
+        vals = [np.asarray(res[f"{p}{q}"].values, dtype=float) for q in QUANTITIES]
+        for k in range(labels.shape[0]):
+            extra[k] = [[v[k, i] for v in vals] for i in range(labels.shape[1])
+                        if not _labelled(labels[k, i]) and np.isfinite(vals[0][k, i])]
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.tmp")
+    with tmp.open("w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(csv_header(table))
+        for k in range(sweep.size):
+            lead = [_num(sweep[k])] + ([] if dim == "rotor_speed" else [_num(speed[k])])
+            for j, mode in enumerate(table["mode"].values):
+                row = [float(table[q].values[k, j]) for q in QUANTITIES]
+                if np.isfinite(row[0]):
+                    writer.writerow(lead + [str(mode)] + [_num(x) for x in row])
+            for row in extra.get(k, []):
+                writer.writerow(lead + [""] + [_num(x) for x in row])
+    tmp.replace(path)
+    return path
+
+
+def _num(x: Any) -> str:
+    x = float(x)
+    return repr(x) if math.isfinite(x) else ""
+
+
+def write_netcdf(table: xr.Dataset, path: str | Path) -> Path:
+    """Write :func:`mode_dataset` as netCDF4 (plain floats, string ``mode`` coordinate, CF attributes).
+
+    Returns
+    -------
+    Path
+        ``path`` (written atomically, :func:`rotorstab.engine.results.write_dataset`).
+    """
+    from rotorstab.engine.results import write_dataset
+
+    return write_dataset(table, path)
