@@ -123,10 +123,9 @@ def mode_dataset(results: xr.Dataset, system: str = "complete", aero_states: boo
         dim: (dim, np.asarray(res[dim].values) if dim in res.coords else np.arange(n_case),
               dict(res[dim].attrs) if dim in res.coords else {"long_name": "case index"}),
         "mode": ("mode", np.array(names, dtype=str), {"long_name": f"mode label ({lab_var})"}),
-        "rotor_speed": (dim, speed, {"units": "rpm", "long_name": "rotor speed"}),
     }
-    if dim == "rotor_speed":
-        del coords["rotor_speed"]  # the sweep coordinate is the rotor speed
+    if dim != "rotor_speed":  # else the sweep coordinate is the rotor speed
+        coords["rotor_speed"] = (dim, speed, {"units": "rpm", "long_name": "rotor speed"})
     data = {q: ((dim, "mode"), out[q][:, order], {"units": u, "long_name": ln, "_FillValue": np.nan})
             for q, (u, ln, _) in QUANTITIES.items()}
     ds = xr.Dataset(data, coords=coords)
