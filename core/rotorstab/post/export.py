@@ -126,7 +126,8 @@ def mode_dataset(results: xr.Dataset, system: str = "complete", aero_states: boo
     }
     if dim != "rotor_speed":  # else the sweep coordinate is the rotor speed
         coords["rotor_speed"] = (dim, speed, {"units": "rpm", "long_name": "rotor speed"})
-    data = {q: ((dim, "mode"), out[q][:, order], {"units": u, "long_name": ln}) for q, (u, ln, _) in QUANTITIES.items()}
+    data = {q: ((dim, "mode"), out[q][:, order], {"units": u, "long_name": ln if system == "complete" else
+                                                   f"{ln} ({system} system)"}) for q, (u, ln, _) in QUANTITIES.items()}
     ds = xr.Dataset(data, coords=coords)
     for q in QUANTITIES:
         ds[q].encoding["_FillValue"] = np.nan  # CF: NaN marks a mode without a pole in that case
