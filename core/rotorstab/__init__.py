@@ -39,15 +39,35 @@ __all__ = [
     "Rotor",
     "SpanwiseTable",
     "run",
+    "load_workflow",
+    "Workflow",
+    "Study",
     "open_results",
 ]
 
+#: The study API, imported from the engine on first use: a plugin importing ``rotorstab`` does not load the engine
+#: (and its Dask and xarray imports).
+_ENGINE = {
+    "run": "rotorstab.engine.study",
+    "Study": "rotorstab.engine.study",
+    "load_workflow": "rotorstab.engine.workflow",
+    "Workflow": "rotorstab.engine.workflow",
+}
 
-def run(workflow, **kwargs):
-    """Run a workflow file; see :func:`rotorstab.engine.study.run`."""
-    from rotorstab.engine.study import run as _run
 
-    return _run(workflow, **kwargs)
+def __getattr__(name: str):
+    """``rotorstab.run``, ``rotorstab.load_workflow``, ``rotorstab.Workflow``, ``rotorstab.Study`` (PEP 562)."""
+    if name in _ENGINE:
+        import importlib
+
+        value = getattr(importlib.import_module(_ENGINE[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'rotorstab' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_ENGINE))
 
 
 def open_results(path):

@@ -37,23 +37,28 @@ def _warn_plugin_problems() -> None:
     _warn(get_registry().problems)
 
 
-def _cmd_validate(args: argparse.Namespace) -> int:
+def _load(args: argparse.Namespace):
+    """The workflow of ``args.file`` with the ``--set`` overrides of the command line, in the order typed."""
     from rotorstab.engine.workflow import load_workflow
 
-    wf = load_workflow(args.file)
+    return load_workflow(args.file, overrides=args.set or None)
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    wf = _load(args)
     _warn_plugin_problems()
     _warn(wf.warnings)
     models = ", ".join(f"{role} {name}" for role, (name, _) in wf.models.items())
-    print(f"{args.file}: valid: {len(wf.cases)} case(s) of {wf.sweep_parameter}; rotor {wf.rotor.name} "
+    sets = f" with {len(wf.overrides)} override(s)" if wf.overrides else ""
+    print(f"{args.file}: valid{sets}: {len(wf.cases)} case(s) of {wf.sweep_parameter}; rotor {wf.rotor.name} "
           f"({wf.rotor_source}); {models}")
     return 0
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from rotorstab.engine.study import failure_summary, run
-    from rotorstab.engine.workflow import load_workflow
 
-    wf = load_workflow(args.file)
+    wf = _load(args)
     _warn_plugin_problems()
     _warn(wf.warnings)
     try:
@@ -171,6 +176,13 @@ def _modes(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_set(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--set", action="append", metavar="KEY.PATH=VALUE",
+                        help="override one value of the workflow before it is validated, e.g. "
+                             "condition.rotor_speed=900 or sweep.values=[0,6,12] (the value read as YAML; "
+                             "repeatable; recorded in the provenance)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="rotorstab", description="Rotor aeroelastic stability.")
     from rotorstab import __version__
@@ -186,10 +198,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--explain", action="store_true", help="say why each recomputed step's key changed")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--no-plots", action="store_true", help="do not write the PNG figures")
+    _add_set(p)
     p.set_defaults(func=_cmd_run)
 
     p = sub.add_parser("validate", help="check a workflow file without running it")
     p.add_argument("file")
+    _add_set(p)
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("plugins", help="list the installed plugins")

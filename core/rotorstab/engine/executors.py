@@ -1,4 +1,5 @@
-"""Where the steps of a sweep run: in this process, on a local Dask cluster, or on an existing one.
+"""Where the steps of a sweep run: in this process, on a local Dask cluster, or on an existing one
+(its scheduler's address, or a ``distributed.Client`` or cluster object of the caller's).
 
 All three give the same small interface: ``submit(fn, *args) -> future`` and
 ``completed()``, an iterator over finished futures to which new futures can
@@ -92,14 +93,34 @@ class InProcessExecutor(Executor):
 
 
 class DaskExecutor(Executor):
-    """A dask.distributed client on a new local cluster or an existing scheduler."""
+    """A dask.distributed client on a new local cluster, an existing scheduler, or the caller's client.
 
-    def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
+    Parameters
+    ----------
+    workers : int, optional
+        Worker processes of a new local cluster (default: the number of cores).
+    scheduler : str, optional
+        Address of an existing scheduler.
+    client : distributed.Client or cluster, optional
+        The caller's client (used as it is, never closed) or cluster (a client of ours is made on it and
+        closed at the end; the cluster is left running).
+    """
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None, client: Any = None) -> None:
         import dask
         from distributed import Client, LocalCluster
 
         self._cluster = None
-        if scheduler:
+        self._owns_client = True
+        if client is not None:
+            self.client, self._owns_client = _caller_client(client)
+            cluster = getattr(self.client, "cluster", None) or (client if client is not self.client else None)
+            # The workers of a local cluster see this file system, so they write the step files themselves (as
+            # with a cluster of ours); elsewhere the client writes them.
+            self.shared_filesystem = isinstance(cluster, LocalCluster)
+            address = getattr(self.client.scheduler, "address", None) or "?"
+            self.description = f"the caller's dask cluster at {address}"
+        elif scheduler:
             probe_scheduler(scheduler)
             # Not the default scheduler: xarray would then take distributed locks for every file we write.
             try:
@@ -149,11 +170,41 @@ class DaskExecutor(Executor):
 
     def close(self) -> None:
         self.cancel()  # after an interrupt, pending steps must not keep the workers busy
+        if not self._owns_client:  # the caller's client: it outlives the run
+            return
         try:
             self.client.close(timeout=5)
         finally:
             if self._cluster is not None:
                 self._cluster.close(timeout=5)
+
+
+def _caller_client(client: Any) -> tuple[Any, bool]:
+    """``(client, owned)`` for what ``client=`` was given: a ``distributed.Client`` as it is, a cluster with a
+    new client of ours on it.
+
+    Raises
+    ------
+    UsageError
+        For anything else, or a client that is closed or asynchronous.
+    """
+    from distributed import Client
+
+    from rotorstab.errors import UsageError
+
+    if isinstance(client, Client):
+        if client.status in ("closing", "closed"):
+            raise UsageError("client", "the distributed.Client is closed; give an open one, or none (a local "
+                             "cluster is made)")
+        if client.asynchronous:
+            raise UsageError("client", "an asynchronous distributed.Client cannot run a sweep, which waits for its "
+                             "steps; give a synchronous one (Client(..., asynchronous=False))")
+        return client, False
+    if hasattr(client, "scheduler_address"):  # a cluster object: LocalCluster, SSHCluster, dask-jobqueue's, ...
+        # Not the default client: xarray would then take distributed locks for every file we write.
+        return Client(client, set_as_default=False), True
+    raise UsageError("client", f"expected a distributed.Client or a cluster (distributed.LocalCluster, ...), got "
+                     f"a {type(client).__name__}")
 
 
 def _unreachable(address: str, exc: BaseException | None, timeout: float = SCHEDULER_TIMEOUT) -> str:
@@ -249,8 +300,11 @@ def probe_scheduler(address: str, timeout: float | None = None) -> None:
                                "(--scheduler or execution.scheduler, e.g. tcp://HOST:8786)")
 
 
-def make_executor(workers: int | None, scheduler: str | None) -> Executor:
-    """``workers == 0`` runs in-process; a scheduler address uses that cluster; otherwise a local one."""
+def make_executor(workers: int | None, scheduler: str | None, client: Any = None) -> Executor:
+    """The caller's ``client`` (a Client or a cluster) if given; else ``workers == 0`` runs in-process; a
+    scheduler address uses that cluster; otherwise a local one."""
+    if client is not None:
+        return DaskExecutor(client=client)
     if scheduler:
         return DaskExecutor(scheduler=scheduler)
     if workers == 0:

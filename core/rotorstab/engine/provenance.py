@@ -174,6 +174,23 @@ def _plugin_identities(plugins: dict[str, dict]) -> dict[str, dict]:
     return out
 
 
+def _workflow_record(workflow: Any) -> dict[str, Any]:
+    """The ``workflow`` entry: where it came from, the hash of its text, and what was overridden.
+
+    ``path`` is the file, or ``<dict>`` for a workflow given as a mapping;
+    ``overrides`` lists the values replaced (``--set`` or ``overrides=``, in
+    the order applied), and for an overridden file ``file_sha256`` is the hash
+    of the file as written (``sha256`` is that of the effective text stored).
+    """
+    path = getattr(workflow, "path", None)
+    record: dict[str, Any] = {"path": str(path) if path is not None else getattr(workflow, "source", "<dict>"),
+                              "sha256": workflow.sha256, "name": workflow.name,
+                              "overrides": [o.as_dict() for o in getattr(workflow, "overrides", [])]}
+    if getattr(workflow, "file_sha256", None):
+        record["file_sha256"] = workflow.file_sha256
+    return record
+
+
 def document(workflow: Any, *, kind: str, steps: list[dict], plugins: dict[str, dict],
              case: dict | None = None, upstream: dict[str, str] | None = None,
              run: dict | None = None) -> dict[str, Any]:
@@ -205,7 +222,7 @@ def document(workflow: Any, *, kind: str, steps: list[dict], plugins: dict[str, 
         "kind": kind,
         "id": uuid.uuid4().hex,  # this dataset's identity in PROV: no two files share it, across studies too
         "created": now(),
-        "workflow": {"path": str(workflow.path), "sha256": workflow.sha256, "name": workflow.name},
+        "workflow": _workflow_record(workflow),
         "rotor": {"sha256": workflow.rotor.hash, "source": workflow.rotor_source, "name": workflow.rotor.name},
         "rotorstab": {"version": __version__, **source_revision()},
         "plugins": _plugin_identities(plugins),
@@ -251,6 +268,11 @@ def format_text(doc: dict[str, Any]) -> str:
     lines = [f"{doc['kind']} created {doc['created']}"]
     wf = doc["workflow"]
     lines.append(f"workflow  {wf['path']}\n          sha256 {wf['sha256']}")
+    if wf.get("overrides"):
+        sets = " ".join(f"--set {o['key']}={json.dumps(o['value'])}" for o in wf["overrides"])
+        lines.append(f"          overrides {sets}")
+        if wf.get("file_sha256"):
+            lines.append(f"          file sha256 {wf['file_sha256']} (as written, before the overrides)")
     rotor = doc["rotor"]
     lines.append(f"rotor     {rotor['name']} ({rotor['source']})\n          sha256 {rotor['sha256']}")
     rs = doc["rotorstab"]

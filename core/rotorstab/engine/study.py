@@ -1,7 +1,9 @@
 """A whole study: load the workflow, run the sweep, assemble the result files.
 
 ``rotorstab.run("file.yaml")`` and ``rotorstab run file.yaml`` both end up in
-:func:`run`.  It writes into the output directory:
+:func:`run`; from Python the workflow may also be a mapping or a loaded
+:class:`~rotorstab.engine.workflow.Workflow`, with ``overrides`` (``--set``)
+and an existing Dask ``client``.  It writes into the output directory:
 
 ``results.nc``          stability results, dims (sweep parameter, pole)
 ``identification.nc``   H, coherence, RMA per case, along the sweep
@@ -23,12 +25,15 @@ run would trust is left half-made.
 from __future__ import annotations
 
 import contextlib
+import functools
 import logging
 import numbers
 import time
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -41,7 +46,7 @@ from rotorstab.engine.registry import get_registry
 from rotorstab.engine.results import dataset_hash, open_dataset, write_dataset
 from rotorstab.engine.study_files import concat_cases
 from rotorstab.engine.sweep import CaseOutcome, SweepReport, plugin_records, run_sweep
-from rotorstab.engine.workflow import CONDITION_UNITS, Workflow, load_workflow
+from rotorstab.engine.workflow import CONDITION_UNITS, OverridesLike, Workflow, load_workflow
 from rotorstab.errors import EnvironmentFault, UsageError, environment_fault
 
 __all__ = ["Study", "run", "assemble"]
@@ -49,7 +54,7 @@ __all__ = ["Study", "run", "assemble"]
 log = logging.getLogger("rotorstab")
 
 
-@dataclass
+@dataclass(repr=False)
 class Study:
     """The outcome of :func:`run`.
 
@@ -61,8 +66,14 @@ class Study:
         Output directory.
     report : SweepReport
         Per-case outcomes, computed/reused counts, wall time.
+    workflow : Workflow
+        The workflow that ran (overrides applied).
     files : dict
         Name -> path of the files written.
+
+    The other assembled files are opened on first use (complex variables
+    restored) and kept: :attr:`identification`, :attr:`structure`,
+    :attr:`trim`, :attr:`modes`; :meth:`open` reads any of them afresh.
     """
 
     results: xr.Dataset
@@ -73,11 +84,39 @@ class Study:
 
     @property
     def failed(self) -> list[str]:
+        """Labels of the failed cases."""
         return [o.case.label for o in self.report.failed]
 
     def open(self, name: str) -> xr.Dataset:
         """Open one of the files written (``identification``, ``structure``, ...)."""
+        if name not in self.files:
+            raise KeyError(f"{name!r} was not written by this run; written: {', '.join(self.files)}")
         return open_dataset(self.files[name])
+
+    @functools.cached_property
+    def identification(self) -> xr.Dataset:
+        """``identification.nc``: frequency responses, coherence and the rational model per case."""
+        return self.open("identification")
+
+    @functools.cached_property
+    def structure(self) -> xr.Dataset:
+        """``structure.nc``: the modal and multiblade structural models along the sweep."""
+        return self.open("structure")
+
+    @functools.cached_property
+    def trim(self) -> xr.Dataset:
+        """``trim.nc``: the trimmed aeroelastic equilibria along the sweep."""
+        return self.open("trim")
+
+    @functools.cached_property
+    def modes(self) -> xr.Dataset:
+        """``modes.nc``: natural frequencies against rotor speed (Campbell); KeyError if it was not written."""
+        return self.open("modes")
+
+    def __repr__(self) -> str:  # the dataclass's would print every dataset and the whole workflow
+        n = len(self.report.outcomes)
+        return (f"<Study {self.workflow.name!r}: {n - len(self.report.failed)}/{n} case(s) ok, "
+                f"{self.report.computed} step(s) computed, {self.report.reused} reused; {self.directory}>")
 
 
 class _LogFile(logging.FileHandler):
@@ -190,21 +229,31 @@ def _add_modes(workflow: Workflow, directory: Path, files: dict[str, Path]) -> N
         log.debug("modes.nc", exc_info=True)
 
 
-def run(workflow: str | Path | Workflow, *, out: str | Path | None = None, workers: int | None = None,
-        scheduler: str | None = None, explain: bool = False, progress: bool | None = False,
+def run(workflow: str | Path | Mapping[str, Any] | Workflow, *, overrides: OverridesLike = None,
+        base: str | Path | None = None, out: str | Path | None = None, workers: int | None = None,
+        scheduler: str | None = None, client: Any = None, explain: bool = False, progress: bool | None = False,
         plots: bool | None = None) -> Study:
     """Run a workflow and return the :class:`Study`.
 
     Parameters
     ----------
-    workflow : path or Workflow
-        The workflow file (or an already loaded one).
+    workflow : path, Mapping or Workflow
+        The workflow file, a mapping with its keys (see :func:`~rotorstab.engine.workflow.load_workflow`),
+        or an already loaded one.
+    overrides : mapping or list of str, optional
+        Values replaced before validation, by key path, as ``--set`` does: ``{"condition.rotor_speed": 900}``
+        or ``["condition.rotor_speed=900"]``; recorded in the provenance of every result.
+    base : path, optional
+        For a mapping: the directory its relative paths are resolved against (default: the working directory).
     out : path, optional
         Output directory (default: the workflow's ``output.directory``).
     workers : int, optional
         Local worker processes (0: in this process; default: the workflow's or the number of cores).
     scheduler : str, optional
         Address of an existing dask.distributed scheduler.
+    client : distributed.Client or cluster, optional
+        An existing Dask client, or a cluster (``distributed.LocalCluster``, ...), to run the sweep on; it is
+        left open (a client made on a cluster is closed, the cluster is not).
     explain : bool
         Record why each recomputed step's key changed (``report.explanations``).
     progress : bool or None
@@ -224,25 +273,31 @@ def run(workflow: str | Path | Workflow, *, out: str | Path | None = None, worke
     Warns
     -----
     UserWarning
-        For each of the workflow's ``warnings`` (e.g. more than ``MANY_CASES`` cases), when ``workflow`` is a path.
+        For each of the workflow's ``warnings`` (e.g. more than ``MANY_CASES`` cases), when ``workflow`` is not a
+        loaded one.
     """
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, numbers.Integral)
                                 or workers < 0):
         # A negative count reached LocalCluster, which then waits for ever for workers that never start.
         raise UsageError("--workers", f"must be a whole number >= 0 (0 runs the steps in this process), got {workers}")
-    wf = workflow if isinstance(workflow, Workflow) else load_workflow(workflow)
-    if not isinstance(workflow, Workflow):
+    if client is not None and (scheduler or workers is not None):
+        raise UsageError("client", "give one of client=, scheduler= and workers=, not several: the client's "
+                         "cluster runs the steps")
+    if isinstance(workflow, Workflow):
+        wf = workflow.with_overrides(overrides) if overrides else workflow
+    else:
+        wf = load_workflow(workflow, overrides=overrides, base=base)
         for warning in wf.warnings:  # the command line prints them itself
             warnings.warn(warning, UserWarning, stacklevel=2)
     directory = Path(out).resolve() if out is not None else wf.output_directory()
     _make_directory(directory)
     with OutputLock(directory):
         _remove_partial(directory)
-        return _run_locked(wf, directory, workers, scheduler, explain, progress, plots)
+        return _run_locked(wf, directory, workers, scheduler, explain, progress, plots, client)
 
 
 def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: str | None, explain: bool,
-                progress: bool | None, plots: bool | None) -> Study:
+                progress: bool | None, plots: bool | None, client: Any = None) -> Study:
     """:func:`run` once the output directory is locked."""
     handler = _setup_log(directory)
     t0 = time.perf_counter()
@@ -250,12 +305,14 @@ def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: s
         for warning in wf.warnings:
             log.warning(warning)
         workers = workers if workers is not None else wf.execution.get("workers")
-        scheduler = scheduler or wf.execution.get("scheduler")
-        executor = make_executor(workers, scheduler)
+        if client is None:  # the caller's client wins over the workflow's execution section
+            scheduler = scheduler or wf.execution.get("scheduler")
+        executor = make_executor(workers, scheduler, client)
         bar = terminal_progress(len(wf.cases), progress) if progress is not False else NullProgress()
         stopped = True
         try:
-            log.info("run %s (sha256 %s) on %s", wf.path, wf.sha256[:12], executor.description)
+            sets = "".join(f" --set {o.text}" for o in wf.overrides)
+            log.info("run %s%s (sha256 %s) on %s", wf.path or wf.source, sets, wf.sha256[:12], executor.description)
             report = run_sweep(wf, directory, executor, explain=explain, progress=bar)
             stopped = False
         finally:

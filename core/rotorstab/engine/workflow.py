@@ -1,39 +1,58 @@
 """Declarative study files: schema, loading, validation, sweep expansion.
 
 A workflow is a YAML file (``docs/workflow.md`` has a full annotated
-example).  Loading it checks everything a run needs before any computation:
-the schema, the physical ranges, the rotor file, the plugins named for each
-role and their options.  Every problem is reported as one
-:class:`~rotorstab.errors.InputError` naming the file, the key path and the
-line.
+example), or the same mapping given from Python (:func:`load_workflow` takes a
+path, a mapping or the sections as keyword arguments).  Loading it checks
+everything a run needs before any computation: the schema, the physical
+ranges, the rotor file, the plugins named for each role and their options.
+Every problem is reported as one :class:`~rotorstab.errors.InputError` naming
+the file (``<dict>`` for a mapping), the key path and the line.
+
+Overrides (``--set KEY.PATH=VALUE`` on the command line, ``overrides=`` from
+Python) replace single values of the mapping before it is validated; a problem
+with an overridden value names ``--set`` and the key path.  The text of a
+workflow, stored in every result for provenance, is the file as written or,
+for a mapping or an overridden file, the canonical YAML dump of the effective
+mapping: the workflow is always what its text says.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import math
+import os
+import re
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from rotorstab.airfoil import load_polar, resolve_airfoil
 from rotorstab.engine import yamlio
 from rotorstab.engine.registry import Registry, get_registry
-from rotorstab.engine.schema import apply_defaults, check_finite, did_you_mean, line_of, validate
+from rotorstab.engine.schema import apply_defaults, check_finite, did_you_mean, key_path, line_of, validate
 from rotorstab.errors import InputError
 from rotorstab.kinematics import OperatingCondition
 from rotorstab.roles import ROLES
 from rotorstab.rotor import ROTOR_SCHEMA, Rotor
 
-__all__ = ["WORKFLOW_SCHEMA", "CONDITION_UNITS", "Workflow", "Case", "load_workflow", "case_label",
-           "MANY_CASES", "MAX_CASES"]
+__all__ = ["WORKFLOW_SCHEMA", "CONDITION_UNITS", "Workflow", "Case", "Override", "load_workflow", "case_label",
+           "parse_override", "canonical_text", "MANY_CASES", "MAX_CASES", "MAPPING_FILE", "OVERRIDE_SOURCE"]
 
 #: Above this many cases a workflow loads with a warning: each case is a whole trim-to-stability chain.
 MANY_CASES = 1000
 #: More cases than this are refused: the sweep is surely a typo (a step too small), and the cases alone would
 #: fill the memory before the first one ran.
 MAX_CASES = 1_000_000
+
+#: What messages name as the "file" of a workflow given as a mapping (there is no file, nor lines).
+MAPPING_FILE = "<dict>"
+#: What messages name as the "file" of a problem with an override (the option of the command line).
+OVERRIDE_SOURCE = "--set"
 
 #: Operating parameters as typed in a workflow: name -> (unit typed, factor to SI).
 CONDITION_UNITS: dict[str, tuple[str, float]] = {
@@ -180,11 +199,75 @@ class Case:
     condition: OperatingCondition
 
 
+@dataclass(frozen=True)
+class Override:
+    """One overridden value: ``--set KEY.PATH=VALUE`` or an item of ``overrides=``.
+
+    Attributes
+    ----------
+    key : str
+        The key path as given, e.g. ``models.aerodynamics.stations`` or ``identification.modes[0]``.
+    path : tuple
+        The same, parsed: mapping keys (str) and list indices (int).
+    value : object
+        The value set (plain YAML data: numbers, strings, booleans, None, lists, mappings), in the
+        workflow's units (rpm, degree).
+    """
+
+    key: str
+    path: tuple
+    value: Any
+
+    @property
+    def text(self) -> str:
+        """``KEY.PATH=VALUE`` as it would be typed after ``--set`` (the value as a YAML flow scalar or list)."""
+        return f"{self.key}={_flow(self.value)}"
+
+    def as_dict(self) -> dict[str, Any]:
+        """The record of the provenance document: ``{"key": ..., "value": ...}``."""
+        return {"key": self.key, "value": self.value}
+
+
+@dataclass(frozen=True)
+class _Source:
+    """What a workflow was made from, before overrides (so that more can be applied later)."""
+
+    data: Any
+    lines: dict
+    text: str | None  # the file's text; None for a mapping
+    file: str  # the name messages give it: the path as typed, or MAPPING_FILE
+    path: Path | None
+    base: Path
+
+
 @dataclass
 class Workflow:
-    """A validated workflow."""
+    """A validated workflow.
 
-    path: Path
+    Made by :func:`load_workflow` (a file, a mapping, or the sections as keyword
+    arguments), :meth:`from_file` or :meth:`from_dict`.
+
+    Attributes
+    ----------
+    path : Path or None
+        The workflow file (resolved); None for a workflow given as a mapping.
+    text : str
+        The workflow's text, stored in every result file: the file as written, or the canonical YAML dump
+        (:func:`canonical_text`) of the effective mapping for a mapping or an overridden file.
+    data : dict
+        The validated mapping, defaults applied.
+    base : Path
+        The directory relative paths (``rotor``, ``output.directory``) are resolved against: the file's
+        folder, or the ``base`` given with a mapping (default: the working directory at loading).
+    source : str
+        The name messages give the workflow: the path as typed, or ``<dict>``.
+    overrides : list of Override
+        The overridden values, in the order applied.
+    file_sha256 : str or None
+        For an overridden file, the SHA-256 of the file as written (``sha256`` is that of ``text``).
+    """
+
+    path: Path | None
     text: str
     data: dict
     rotor: Rotor
@@ -201,6 +284,47 @@ class Workflow:
     lines: dict = field(default_factory=dict, repr=False)
     #: Problems worth saying that do not stop a run (``FILE:LINE: KEY: what``), e.g. a very large sweep.
     warnings: list[str] = field(default_factory=list)
+    base: Path | None = None
+    source: str = ""
+    overrides: list[Override] = field(default_factory=list)
+    file_sha256: str | None = None
+    _origin: _Source | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.base is None and self.path is not None:
+            self.base = Path(self.path).parent
+        if not self.source:
+            self.source = str(self.path) if self.path is not None else MAPPING_FILE
+
+    @classmethod
+    def from_file(cls, path: str | Path, *, overrides: OverridesLike = None,
+                  registry: Registry | None = None) -> Workflow:
+        """Load a workflow file; see :func:`load_workflow`."""
+        return load_workflow(path, registry, overrides=overrides)
+
+    @classmethod
+    def from_dict(cls, mapping: Mapping[str, Any], base: str | Path | None = None, *,
+                  overrides: OverridesLike = None, registry: Registry | None = None) -> Workflow:
+        """A workflow from a mapping with the keys of a workflow file; see :func:`load_workflow`.
+
+        Parameters
+        ----------
+        mapping : Mapping
+            The sections (``rotor``, ``condition``, ``models``, ...), as a workflow file holds them.
+        base : str or Path, optional
+            Directory a relative ``rotor`` path and ``output.directory`` are resolved against
+            (default: the current working directory).
+        """
+        if not isinstance(mapping, Mapping):
+            raise InputError(MAPPING_FILE, "", f"a workflow must be a mapping of sections (rotor, condition, models, "
+                             f"...), got a {type(mapping).__name__}")
+        return load_workflow(mapping, registry, overrides=overrides, base=base)
+
+    def with_overrides(self, overrides: OverridesLike, registry: Registry | None = None) -> Workflow:
+        """This workflow with more values overridden (after its own overrides), validated again."""
+        if self._origin is None:
+            raise ValueError("this Workflow was not made by load_workflow; load it with the overrides instead")
+        return _build(self._origin, [*self.overrides, *_as_overrides(overrides)], registry)
 
     @property
     def sha256(self) -> str:
@@ -217,8 +341,12 @@ class Workflow:
     def output_directory(self) -> Path:
         directory = self.output.get("directory")
         if directory:
-            return (self.path.parent / directory).resolve()
+            return (Path(self.base or Path.cwd()) / directory).resolve()
         return Path.cwd() / "results" / self.name
+
+
+#: What ``overrides=`` accepts: ``{"key.path": value}``, or ``["key.path=value", ...]`` as typed after ``--set``.
+OverridesLike = Mapping[str, Any] | Iterable[str] | None
 
 
 def _condition(data: dict) -> OperatingCondition:
@@ -289,8 +417,9 @@ class _RotorSource:
     prefix: tuple
 
 
-def load_rotor(spec: str | dict, file: str, lines: dict, base: Path) -> tuple[Rotor, _RotorSource]:
-    """Load and validate the rotor given in a workflow (path or inline)."""
+def load_rotor(spec: str | dict, file: str, lines: dict, base: Path,
+               base_name: str = "the workflow file") -> tuple[Rotor, _RotorSource]:
+    """Load and validate the rotor given in a workflow (path or inline); ``base_name`` says what ``base`` is."""
     if isinstance(spec, str):
         path = (base / spec).resolve()
         if not path.is_file():
@@ -301,7 +430,7 @@ def load_rotor(spec: str | dict, file: str, lines: dict, base: Path) -> tuple[Ro
         check_finite(data, rfile, rlines)  # an inline rotor was checked with its workflow
     else:
         data, rlines, rfile, rprefix, source = spec, lines, file, ("rotor",), "inline"
-        rbase, relative_to = base, "the workflow file"
+        rbase, relative_to = base, base_name
     validate(data, ROTOR_SCHEMA, rfile, rlines, rprefix)
     try:
         rotor = Rotor.from_dict(data)
@@ -372,7 +501,8 @@ def _cases(data: dict, condition: OperatingCondition, file: str, lines: dict) ->
     if len(values) > MANY_CASES:
         key = "sweep.values" if "values" in sweep else "sweep.step"
         line = line_of(lines, tuple(key.split(".")))
-        warnings.append(f"{file}:{line}: {key}: {len(values)} cases, more than {MANY_CASES}: each case is a "
+        where = file if line is None else f"{file}:{line}"
+        warnings.append(f"{where}: {key}: {len(values)} cases, more than {MANY_CASES}: each case is a "
                         "whole trim, identification and stability chain; is that the sweep you meant?")
     factor = CONDITION_UNITS[parameter][1]
     cases = [Case(i, case_label(parameter, v), parameter, v, condition.with_(**{parameter: v * factor}))
@@ -380,36 +510,293 @@ def _cases(data: dict, condition: OperatingCondition, file: str, lines: dict) ->
     return cases, warnings
 
 
-def load_workflow(path: str | Path, registry: Registry | None = None, overrides: dict | None = None) -> Workflow:
-    """Load, validate and expand a workflow file.
+# -- overrides -----------------------------------------------------------------------------------------------
 
-    Parameters
-    ----------
-    path : str or Path
-        The workflow YAML file.
-    registry : Registry, optional
-        Plugin registry (default: the installed plugins).
-    overrides : dict, optional
-        Top-level sections to merge over the file's (e.g. ``{"execution": {"workers": 1}}``).
+#: One part of a key path: a name (anything but ``.``, ``[``, ``]``, ``=``), then any list indices ``[i]``.
+_KEY_PART = re.compile(r"([^.\[\]=\s]+)((?:\[\d+\])*)")
+
+
+def _parse_key(key: str) -> tuple:
+    """``"identification.modes[0]"`` -> ``("identification", "modes", 0)``.
 
     Raises
     ------
     InputError
-        For any problem, naming the file, key and line.
+        Naming ``--set`` and the key, when it is not a dotted key path.
     """
-    file = str(path)
-    data, lines, text = yamlio.load(path)
+    path: list[Any] = []
+    for part in key.split("."):
+        match = _KEY_PART.fullmatch(part)
+        if match is None:
+            raise InputError(OVERRIDE_SOURCE, key, "not a key path; expected names separated by dots, e.g. "
+                             "condition.rotor_speed or identification.modes[0]")
+        path.append(match.group(1))
+        path.extend(int(i) for i in re.findall(r"\[(\d+)\]", match.group(2)))
+    return tuple(path)
+
+
+def _flow(value: Any) -> str:
+    """``value`` as a one-line YAML flow scalar or collection (how it is typed after ``--set``)."""
+    text = yaml.safe_dump(value, default_flow_style=True, width=2**31 - 1, allow_unicode=True, sort_keys=False)
+    return text.removesuffix("...\n").strip()
+
+
+def parse_override(text: str) -> Override:
+    """``"KEY.PATH=VALUE"`` (as typed after ``--set``) -> :class:`Override`; the value is read as YAML.
+
+    ``VALUE`` is a YAML scalar or flow collection: ``900``, ``1.0e-6``, ``true``,
+    ``pitt_peters``, ``[0, 6, 12]``, ``{plugin: bem}``; nothing after ``=`` is null.
+
+    Raises
+    ------
+    InputError
+        Naming ``--set`` and the key path: no ``=``, not a key path, or a value that is not YAML.
+    """
+    key, sep, raw = str(text).partition("=")
+    key = key.strip()
+    if not sep or not key:
+        raise InputError(OVERRIDE_SOURCE, "", f"expected KEY.PATH=VALUE, e.g. condition.rotor_speed=900, got {text!r}")
+    path = _parse_key(key)
+    try:
+        value, _ = yamlio.load_text(raw, OVERRIDE_SOURCE)
+    except InputError as exc:
+        raise InputError(OVERRIDE_SOURCE, key, f"cannot read the value {raw.strip()!r}: {exc.message}") from None
+    return Override(key, path, value)
+
+
+def _plain(value: Any, file: str, path: tuple = (), depth: int = 0) -> Any:
+    """``value`` as plain YAML data: numpy scalars and arrays, tuples and paths become numbers, lists, strings.
+
+    A workflow from Python must be one a file could hold, so that its text (the
+    YAML dump) says exactly how its results were made.
+
+    Raises
+    ------
+    InputError
+        Naming the key path of a value YAML cannot hold (an object, a non-string key) or nesting beyond
+        :data:`~rotorstab.engine.yamlio.MAX_DEPTH` (a mapping that contains itself).
+    """
+    if depth > yamlio.MAX_DEPTH:
+        raise InputError(file, key_path(path[:1]), f"nested more than {yamlio.MAX_DEPTH} levels deep (does a mapping "
+                         "or list contain itself?)")
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    if isinstance(value, Mapping):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise InputError(file, key_path(path), f"a key must be a string, got {k!r} ({type(k).__name__})")
+            out[k] = _plain(v, file, path + (k,), depth + 1)
+        return out
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, file, path + (i,), depth + 1) for i, v in enumerate(value)]
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    tolist = getattr(value, "tolist", None)  # numpy scalars and arrays (not imported: any array library will do)
+    if callable(tolist) and hasattr(value, "dtype"):
+        return _plain(tolist(), file, path, depth)
+    raise InputError(file, key_path(path), f"a {type(value).__name__} cannot be written in a workflow; give numbers, "
+                     "strings, booleans, lists and mappings")
+
+
+def _as_overrides(overrides: OverridesLike) -> list[Override]:
+    """The overrides as given to :func:`load_workflow`: a mapping ``{key path: value}`` or ``KEY=VALUE`` strings."""
+    if overrides is None:
+        return []
+    if isinstance(overrides, Override):
+        return [overrides]
+    if isinstance(overrides, str):  # one "key=value", not its characters
+        return [parse_override(overrides)]
+    if isinstance(overrides, Mapping):
+        out = []
+        for key, value in overrides.items():
+            if not isinstance(key, str):
+                raise InputError(OVERRIDE_SOURCE, "", f"a key path must be a string, got {key!r}")
+            key = key.strip()
+            out.append(Override(key, _parse_key(key), _plain(value, OVERRIDE_SOURCE, (key,))))
+        return out
+    return [o if isinstance(o, Override) else parse_override(o) for o in overrides]
+
+
+#: Setting one of these keys of ``sweep`` drops the others: a sweep is given either way, never both.
+_SWEEP_FORMS = {"values": ("start", "stop", "step"), "start": ("values",), "stop": ("values",), "step": ("values",)}
+
+
+def _apply(data: dict, overrides: list[Override]) -> tuple[dict, dict[tuple, Override]]:
+    """``data`` with the overrides applied (``data`` itself unchanged), and which override made each key path.
+
+    Missing mappings on the way are created (``--set trim.tolerance=1.0e-8``
+    without a ``trim`` section).  Setting ``sweep.values`` drops ``start``,
+    ``stop`` and ``step`` (and the reverse): on a file with a range, the list
+    replaces it rather than contradict it.
+    """
+    data = copy.deepcopy(data)
+    origin: dict[tuple, Override] = {}
+    for override in overrides:
+        node: Any = data
+        for depth, part in enumerate(override.path):
+            where = override.path[:depth]
+            last = depth == len(override.path) - 1
+            if isinstance(part, int):
+                if not isinstance(node, list):
+                    raise InputError(OVERRIDE_SOURCE, override.key, f"{key_path(where)} is {_what(node)}, not a "
+                                     f"list: there is no item [{part}] in it to set")
+                if part >= len(node):
+                    raise InputError(OVERRIDE_SOURCE, override.key, f"index {part} is out of range: "
+                                     f"{key_path(where)} has {len(node)} item(s)")
+            elif not isinstance(node, dict):
+                hint = ("; give the whole rotor inline (--set 'rotor={...}') or edit the rotor file"
+                        if where == ("rotor",) else "")
+                raise InputError(OVERRIDE_SOURCE, override.key, f"{key_path(where)} is {_what(node)}, not a mapping: "
+                                 f"there is no key '{part}' in it to set{hint}")
+            if last:
+                node[part] = copy.deepcopy(override.value)
+                origin[override.path] = override
+                if where == ("sweep",):
+                    for other in _SWEEP_FORMS.get(part, ()):
+                        node.pop(other, None)
+                break
+            if isinstance(part, str) and part not in node:
+                node[part] = {}
+                origin.setdefault(where + (part,), override)
+            # a copy of each container on the way: a YAML alias shares it with another key, which must not change
+            node[part] = copy.copy(node[part]) if isinstance(node[part], (dict, list)) else node[part]
+            node = node[part]
+    return data, origin
+
+
+def _what(value: Any) -> str:
+    if isinstance(value, str):
+        return f"'{value}' (a string)"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, (int, float)):
+        return f"{value!r} (a number)"
+    return "nothing (null)" if value is None else f"a {type(value).__name__}"
+
+
+def _key_parts(key: str) -> tuple:
+    """The inverse of :func:`~rotorstab.engine.schema.key_path`: ``"sweep.values[1]"`` -> ``("sweep", "values", 1)``."""
+    return tuple(int(i) if i else name for name, i in re.findall(r"([^.\[\]]+)|\[(\d+)\]", key))
+
+
+def _blame(exc: InputError, file: str, origin: dict[tuple, Override]) -> InputError:
+    """``exc``, or the same problem named as one of an override when it is about an overridden key path."""
+    if exc.file != file or not exc.key or not origin:
+        return exc
+    path = _key_parts(exc.key)
+    for n in range(len(path), 0, -1):
+        override = origin.get(path[:n])
+        if override is not None:
+            after = "" if override.path == path else f" (after --set {override.text})"
+            return InputError(OVERRIDE_SOURCE, exc.key, exc.message + after)
+    return exc
+
+
+def canonical_text(data: Mapping[str, Any]) -> str:
+    """The canonical YAML text of a workflow mapping: block style, keys sorted, one per line.
+
+    Equal mappings give the same text (so the same ``workflow_sha256``), and
+    the text reads back, with the loader of workflow files, as the mapping.
+    """
+    return yaml.safe_dump(data, sort_keys=True, default_flow_style=False, allow_unicode=True, width=100)
+
+
+# -- loading -------------------------------------------------------------------------------------------------
+
+def load_workflow(source: str | Path | Mapping[str, Any] | None = None, registry: Registry | None = None, *,
+                  overrides: OverridesLike = None, base: str | Path | None = None,
+                  **sections: Any) -> Workflow:
+    """Load, validate and expand a workflow: a file, a mapping, or the sections as keyword arguments.
+
+    Parameters
+    ----------
+    source : str, Path or Mapping, optional
+        The workflow YAML file, or a mapping with the keys of one (``rotor``, ``condition``, ``models``,
+        ...; numpy numbers and arrays, tuples and paths are accepted as numbers, lists and strings).
+        Omitted: the mapping is made of ``sections``.
+    registry : Registry, optional
+        Plugin registry (default: the installed plugins).
+    overrides : mapping or list of str, optional
+        Values replaced before validation, by key path: ``{"condition.rotor_speed": 900,
+        "sweep.values": [0, 6, 12]}``, or ``["condition.rotor_speed=900"]`` as typed after ``--set`` (the
+        values read as YAML).  A missing mapping on the way is created; ``sweep.values`` replaces
+        ``start``/``stop``/``step`` (and the reverse).  Recorded in the provenance of every result.
+    base : str or Path, optional
+        For a mapping: the directory a relative ``rotor`` path and ``output.directory`` are resolved
+        against (default: the current working directory).  A file's are relative to the file.
+    **sections
+        Top-level sections (``rotor=``, ``condition=``, ``models=``, ``sweep=``, ...): the whole
+        workflow when ``source`` is omitted, else sections replacing the source's (as overrides).
+
+    Returns
+    -------
+    Workflow
+        Its ``text`` is the file as written, or for a mapping or an overridden file the canonical YAML
+        dump of the effective mapping (:func:`canonical_text`).
+
+    Raises
+    ------
+    InputError
+        For any problem, naming the file (``<dict>`` for a mapping, ``--set`` for an overridden value),
+        the key path and, in a file, the line.
+    """
+    extra = [Override(name, (name,), _plain(value, OVERRIDE_SOURCE, (name,))) for name, value in sections.items()]
+    if source is None:
+        if not sections:
+            raise TypeError("load_workflow() needs a workflow file, a mapping, or the sections as keyword arguments")
+        source, extra = dict(sections), []
+    if isinstance(source, Mapping):
+        root = Path(base).expanduser().resolve() if base is not None else Path.cwd()
+        data = _plain(source, MAPPING_FILE)
+        src = _Source(data=data, lines={}, text=None, file=MAPPING_FILE, path=None, base=root)
+    else:
+        if not isinstance(source, (str, os.PathLike)):
+            raise TypeError(f"load_workflow() takes a path or a mapping, got a {type(source).__name__}")
+        if base is not None:  # silently ignored, it would resolve the rotor elsewhere than the user thinks
+            raise TypeError("base= is for a workflow given as a mapping; a file's paths are relative to the file")
+        file = str(source)
+        data, lines, text = yamlio.load(source)
+        path = Path(source).resolve()
+        src = _Source(data=data, lines=lines, text=text, file=file, path=path, base=path.parent)
+    return _build(src, [*extra, *_as_overrides(overrides)], registry)
+
+
+def _build(src: _Source, overrides: list[Override], registry: Registry | None) -> Workflow:
+    """The validated workflow of a source with overrides applied."""
+    file, data = src.file, src.data
     if not isinstance(data, dict):
-        raise InputError(file, "", "a workflow file must be a mapping of sections (rotor, condition, models, ...)")
-    for section, values in (overrides or {}).items():
-        data.setdefault(section, {}).update(values)
+        what = "file" if src.path is not None else "mapping"
+        raise InputError(file, "", f"a workflow {what} must be a mapping of sections (rotor, condition, models, ...)")
+    origin: dict[tuple, Override] = {}
+    if overrides:
+        data, origin = _apply(data, overrides)
+    if src.text is not None and not overrides:
+        text = src.text
+    else:
+        # The workflow is made from its text, as a file's is: what is stored for provenance is what ran.  The
+        # reading also bounds it (size, values, depth) as it bounds a file.
+        text = canonical_text(data)
+        data, _ = yamlio.load_text(text, file)
+    try:
+        wf = _validated(src, data, text, registry or get_registry())
+    except InputError as exc:
+        raise _blame(exc, file, origin) from None
+    wf.overrides = list(overrides)
+    if overrides and src.text is not None:
+        wf.file_sha256 = hashlib.sha256(src.text.encode()).hexdigest()
+    return wf
+
+
+def _validated(src: _Source, data: dict, text: str, registry: Registry) -> Workflow:
+    """Validate and expand the effective mapping of a workflow."""
+    file, lines, base = src.file, src.lines, src.base
     check_finite(data, file, lines)  # before the schema: NaN passes every bound of it
     validate(data, WORKFLOW_SCHEMA, file, lines)
     data = apply_defaults(WORKFLOW_SCHEMA, data)
-    base = Path(path).resolve().parent
-    registry = registry or get_registry()
 
-    rotor, source = load_rotor(data["rotor"], file, lines, base)
+    base_name = "the workflow file" if src.path is not None else f"the base directory {base}"
+    rotor, source = load_rotor(data["rotor"], file, lines, base, base_name)
 
     models, versions = _models(data, registry, file, lines)
 
@@ -424,10 +811,10 @@ def load_workflow(path: str | Path, registry: Registry | None = None, overrides:
     if modes is not None and len(set(modes)) != len(modes):
         raise InputError(file, "identification.modes", "modes repeat", line_of(lines, ("identification", "modes")))
 
-    name = data.get("name") or Path(path).stem
+    name = data.get("name") or (src.path.stem if src.path is not None else "study")
     return Workflow(
-        path=Path(path).resolve(), text=text, data=data, rotor=rotor, rotor_source=source.description,
+        path=src.path, text=text, data=data, rotor=rotor, rotor_source=source.description,
         condition=condition, cases=cases, models=models, plugin_versions=versions, trim=data["trim"],
         identification=data["identification"], execution=data["execution"], output=data["output"],
-        name=name, lines=lines, warnings=warnings,
+        name=name, lines=lines, warnings=warnings, base=base, source=file, _origin=src,
     )
