@@ -579,8 +579,11 @@ def _plain(value: Any, file: str, path: tuple = (), depth: int = 0) -> Any:
     if depth > yamlio.MAX_DEPTH:
         raise InputError(file, key_path(path[:1]), f"nested more than {yamlio.MAX_DEPTH} levels deep (does a mapping "
                          "or list contain itself?)")
-    if value is None or isinstance(value, (bool, int, float, str)):
+    if value is None or type(value) in (bool, int, float, str):
         return value
+    for kind in (bool, int, float, str):  # subclasses (numpy.float64 is a float) as the plain type YAML writes
+        if isinstance(value, kind):
+            return kind(value)
     if isinstance(value, Mapping):
         out = {}
         for k, v in value.items():
