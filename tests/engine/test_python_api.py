@@ -50,7 +50,8 @@ def test_keyword_sections_and_python_values(toy_workflow):
     wf = rotorstab.load_workflow(**mapping)
     assert wf.data == rotorstab.Workflow.from_dict(mapping).data
     # numpy numbers and arrays, tuples and paths are what a file would hold
-    wf = rotorstab.load_workflow(rotor=toy_workflow.parent / "toy_rotor.yaml", condition={"rotor_speed": np.float64(900)},
+    wf = rotorstab.load_workflow(rotor=toy_workflow.parent / "toy_rotor.yaml",
+                                 condition={"rotor_speed": np.float64(900)},
                                  sweep={"parameter": "collective_pitch", "values": np.array([0.0, 6.0])},
                                  models=mapping["models"], identification={"azimuth_step": 10})
     assert [c.value for c in wf.cases] == [0.0, 6.0] and isinstance(wf.data["sweep"]["values"][0], float)
