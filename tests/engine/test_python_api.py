@@ -221,3 +221,23 @@ def test_client_with_workers_or_a_bad_client_is_refused(toy_workflow, tmp_path):
         rotorstab.run(toy_workflow, client=object(), workers=2, out=tmp_path / "a")
     with pytest.raises(InputError, match="client: expected a distributed.Client or a cluster"):
         rotorstab.run(toy_workflow, client=object(), out=tmp_path / "b", plots=False)
+
+
+def test_documented_set_messages_are_current(toy_workflow, capsys):
+    """The ``--set`` messages docs/workflow.md shows are what the command prints (they name no file)."""
+    import re
+
+    text = (Path(__file__).resolve().parents[2] / "docs" / "workflow.md").read_text()
+    shown = re.findall(r"^\$ rotorstab validate sharpe_study\.yaml --set (\S+)\n(rotorstab: error: .*)$", text, re.M)
+    assert len(shown) == 2, shown
+    for setting, message in shown:
+        assert main(["validate", str(toy_workflow), "--set", setting]) == 2
+        assert capsys.readouterr().err.strip() == message
+
+
+def test_workflow_repr_and_a_loaded_workflow(toy_workflow):
+    wf = load_workflow(toy_workflow, overrides=["condition.rotor_speed=900"])
+    assert repr(wf).startswith(f"<Workflow 'toy' from {toy_workflow}: 3 case(s) of collective_pitch; rotor toy")
+    assert repr(wf).endswith("; 1 override(s)>")
+    assert rotorstab.load_workflow(wf) is wf
+    assert [c.value for c in rotorstab.load_workflow(wf, overrides={"sweep.values": [2]}).cases] == [2]

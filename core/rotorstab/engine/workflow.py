@@ -326,8 +326,15 @@ class Workflow:
             raise ValueError("this Workflow was not made by load_workflow; load it with the overrides instead")
         return _build(self._origin, [*self.overrides, *_as_overrides(overrides)], registry)
 
+    def __repr__(self) -> str:  # the dataclass's would print the whole text, mapping and rotor
+        models = ", ".join(f"{role} {name}" for role, (name, _) in self.models.items())
+        sets = f"; {len(self.overrides)} override(s)" if self.overrides else ""
+        return (f"<Workflow {self.name!r} from {self.source}: {len(self.cases)} case(s) of {self.sweep_parameter}; "
+                f"rotor {self.rotor.name}; {models}{sets}>")
+
     @property
     def sha256(self) -> str:
+        """SHA-256 of :attr:`text` (``workflow_sha256`` of the result files)."""
         return hashlib.sha256(self.text.encode()).hexdigest()
 
     @property
@@ -707,17 +714,18 @@ def canonical_text(data: Mapping[str, Any]) -> str:
 
 # -- loading -------------------------------------------------------------------------------------------------
 
-def load_workflow(source: str | Path | Mapping[str, Any] | None = None, registry: Registry | None = None, *,
+def load_workflow(source: str | Path | Mapping[str, Any] | Workflow | None = None, registry: Registry | None = None, *,
                   overrides: OverridesLike = None, base: str | Path | None = None,
                   **sections: Any) -> Workflow:
     """Load, validate and expand a workflow: a file, a mapping, or the sections as keyword arguments.
 
     Parameters
     ----------
-    source : str, Path or Mapping, optional
+    source : str, Path, Mapping or Workflow, optional
         The workflow YAML file, or a mapping with the keys of one (``rotor``, ``condition``, ``models``,
-        ...; numpy numbers and arrays, tuples and paths are accepted as numbers, lists and strings).
-        Omitted: the mapping is made of ``sections``.
+        ...; numpy numbers and arrays, tuples and paths are accepted as numbers, lists and strings), or a
+        loaded workflow (returned as it is, or with the further overrides applied).  Omitted: the mapping
+        is made of ``sections``.
     registry : Registry, optional
         Plugin registry (default: the installed plugins).
     overrides : mapping or list of str, optional
@@ -745,6 +753,9 @@ def load_workflow(source: str | Path | Mapping[str, Any] | None = None, registry
         the key path and, in a file, the line.
     """
     extra = [Override(name, (name,), _plain(value, OVERRIDE_SOURCE, (name,))) for name, value in sections.items()]
+    if isinstance(source, Workflow):  # already loaded: only what is overridden now is applied, after its own
+        more = [*extra, *_as_overrides(overrides)]
+        return source.with_overrides(more, registry) if more else source
     if source is None:
         if not sections:
             raise TypeError("load_workflow() needs a workflow file, a mapping, or the sections as keyword arguments")
