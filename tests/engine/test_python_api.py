@@ -241,3 +241,17 @@ def test_workflow_repr_and_a_loaded_workflow(toy_workflow):
     assert repr(wf).endswith("; 1 override(s)>")
     assert rotorstab.load_workflow(wf) is wf
     assert [c.value for c in rotorstab.load_workflow(wf, overrides={"sweep.values": [2]}).cases] == [2]
+
+
+def test_mapping_and_file_share_the_cache(toy_workflow, tmp_path):
+    """The keys depend on what each step computes from, not on the workflow's text: the mapping of a file, or
+    the file with an override that changes nothing, reuses every step the file computed."""
+    first = rotorstab.run(toy_workflow, out=tmp_path / "out", workers=0, plots=False)
+    again = rotorstab.run(_mapping(toy_workflow), base=toy_workflow.parent, out=tmp_path / "out", workers=0,
+                          plots=False)
+    assert again.report.computed == 0 and again.report.reused == first.report.computed
+    same = rotorstab.run(toy_workflow, overrides={"condition.rotor_speed": 1000}, out=tmp_path / "out", workers=0,
+                         plots=False)
+    assert same.report.computed == 0
+    assert provenance.read(same.results)["workflow"]["overrides"] == [{"key": "condition.rotor_speed",
+                                                                        "value": 1000}]
