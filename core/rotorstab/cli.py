@@ -12,13 +12,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import logging
 import os
 import sys
 from pathlib import Path
 
 from rotorstab.errors import EnvironmentFault, InputError, environment_fault
 
-__all__ = ["main"]
+__all__ = ["main", "LOG_LEVELS"]
+
+#: ``--log-level`` choices: what of the log goes to the terminal.
+LOG_LEVELS = {"debug": logging.DEBUG, "info": logging.INFO, "warning": logging.WARNING, "error": logging.ERROR}
 
 
 def _error(message: str, status: int = 2) -> int:
@@ -50,6 +54,9 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    # The first line comes before the imports and the workflow's loading (registry, plugins: about a
+    # second) and the cluster's start (seconds): the user sees at once that the command runs.
+    logging.getLogger("rotorstab").info("running %s...", args.file, extra={"status": True})
     from rotorstab.engine.study import failure_summary, run
     from rotorstab.engine.workflow import load_workflow
 
@@ -176,6 +183,11 @@ def build_parser() -> argparse.ArgumentParser:
     from rotorstab import __version__
 
     parser.add_argument("--version", action="version", version=f"rotorstab {__version__}")
+    parser.add_argument("--log-level", choices=LOG_LEVELS, default=None,
+                        help="what of the log goes to the terminal: warning (warnings, errors with their "
+                             "tracebacks, a run's status lines), info (and every step), debug (everything), error "
+                             "(errors only); default: a run's status lines when stderr is a terminal. "
+                             "rotorstab.log keeps info and above, and debug too with --log-level debug")
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("run", help="run a workflow (a sweep of cases)")
@@ -211,13 +223,40 @@ def build_parser() -> argparse.ArgumentParser:
                    help="write the study product DIR/modes.nc (as `rotorstab run` does) instead of campbell.nc")
     p.set_defaults(func=_cmd_modes)
 
+    for command in sub.choices.values():  # also after the command (`rotorstab run FILE --log-level info`)
+        command.add_argument("--log-level", choices=LOG_LEVELS, default=argparse.SUPPRESS,
+                             help="as before the command: what of the log goes to the terminal")
     return parser
+
+
+def _terminal_log(level: str | None) -> tuple[logging.Handler, int]:
+    """Send the ``rotorstab`` log to stderr from ``level`` on; returns the handler and the logger's former level."""
+    from rotorstab.engine.progress import TerminalLogHandler
+
+    logger = logging.getLogger("rotorstab")
+    threshold = LOG_LEVELS[level] if level is not None else None
+    handler = TerminalLogHandler(threshold)
+    former = logger.level
+    # Status lines are info records: the logger must let them through even when the terminal shows warnings.
+    logger.setLevel(min(threshold if threshold is not None else logging.INFO, logging.INFO))
+    logger.addHandler(handler)
+    return handler, former
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rotorstab`` command."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    handler, former = _terminal_log(args.log_level)
+    try:
+        return _dispatch(args)
+    finally:
+        logger = logging.getLogger("rotorstab")
+        logger.removeHandler(handler)
+        logger.setLevel(former)
+
+
+def _dispatch(args: argparse.Namespace) -> int:
     try:
         return args.func(args)
     except InputError as exc:

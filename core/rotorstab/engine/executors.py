@@ -21,7 +21,7 @@ from typing import Any
 from rotorstab.errors import EnvironmentFault
 
 __all__ = ["Executor", "InProcessExecutor", "DaskExecutor", "make_executor", "probe_scheduler", "SINGLE_THREAD_ENV",
-           "SCHEDULER_TIMEOUT"]
+           "SCHEDULER_TIMEOUT", "dashboard_link"]
 
 #: Seconds an existing scheduler has to answer before the run gives up (Dask's own default is 30 s).
 SCHEDULER_TIMEOUT = 5.0
@@ -45,6 +45,8 @@ class Executor:
     n_workers = 1
     #: whether the workers see this process's output directory (then they write the step files)
     shared_filesystem = True
+    #: address of the Dask dashboard (a web page of the workers' tasks), when the cluster has one
+    dashboard: str | None = None
 
     def submit(self, fn: Callable, *args: Any, **kwargs: Any) -> Any:
         raise NotImplementedError
@@ -123,6 +125,7 @@ class DaskExecutor(Executor):
             self.client = Client(self._cluster, set_as_default=False)
             self.description = f"local dask cluster, {n} single-threaded worker processes"
         self.n_workers = len(self.client.nthreads()) or (workers or 1)
+        self.dashboard = dashboard_link(self.client)
         from distributed import as_completed
 
         self._ac = as_completed(loop=self.client.loop)
@@ -154,6 +157,21 @@ class DaskExecutor(Executor):
         finally:
             if self._cluster is not None:
                 self._cluster.close(timeout=5)
+
+
+def dashboard_link(client: Any) -> str | None:
+    """The dashboard address of a Dask client's scheduler, or None when it serves none (bokeh missing).
+
+    ``Client.dashboard_link`` formats a link even for a scheduler without the dashboard service on some
+    versions of distributed, so the scheduler's services are asked first.
+    """
+    try:
+        services = client.scheduler_info().get("services", {})
+        if "dashboard" not in services:
+            return None
+        return client.dashboard_link or None
+    except Exception:  # a diagnostic: never a reason to fail the run
+        return None
 
 
 def _unreachable(address: str, exc: BaseException | None, timeout: float = SCHEDULER_TIMEOUT) -> str:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import logging
 import numbers
+import os
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -99,16 +100,25 @@ def _make_directory(directory: Path) -> None:
                                "another one with --out") from None
 
 
-def _setup_log(directory: Path) -> logging.Handler:
+def _setup_log(directory: Path) -> tuple[logging.Handler, int]:
+    """Add the log file ``rotorstab.log`` to the ``rotorstab`` logger.
+
+    It keeps info and above, or everything down to the logger's own level when that is lower (``rotorstab
+    --log-level debug`` sets it).  Returns the handler and the logger's former level, which the caller
+    restores with the handler's removal.
+    """
     try:
         handler = _LogFile(directory / "rotorstab.log")
     except OSError as exc:
         raise EnvironmentFault(f"cannot write {directory / 'rotorstab.log'}: {exc.strerror or exc}; choose another "
                                "output directory with --out") from None
     handler.setFormatter(logging.Formatter("%(asctime)s %(levelname)s %(message)s"))
+    former = log.level
+    level = min(logging.INFO, former) if former != logging.NOTSET else logging.INFO
+    handler.setLevel(level)
     log.addHandler(handler)
-    log.setLevel(logging.INFO)
-    return handler
+    log.setLevel(level)
+    return handler, former
 
 
 def _remove_partial(directory: Path) -> None:
@@ -244,15 +254,19 @@ def run(workflow: str | Path | Workflow, *, out: str | Path | None = None, worke
 def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: str | None, explain: bool,
                 progress: bool | None, plots: bool | None) -> Study:
     """:func:`run` once the output directory is locked."""
-    handler = _setup_log(directory)
+    handler, former_level = _setup_log(directory)
     t0 = time.perf_counter()
     try:
         for warning in wf.warnings:
             log.warning(warning)
         workers = workers if workers is not None else wf.execution.get("workers")
         scheduler = scheduler or wf.execution.get("scheduler")
+        log.info("%s: %s", wf.path, _size(wf), extra=_STATUS)
+        _say_executor(workers, scheduler)
         executor = make_executor(workers, scheduler)
-        bar = terminal_progress(len(wf.cases), progress) if progress is not False else NullProgress()
+        if executor.dashboard:
+            log.info("Dask dashboard: %s", executor.dashboard, extra=_STATUS)
+        bar = terminal_progress(progress) if progress is not False else NullProgress()
         stopped = True
         try:
             log.info("run %s (sha256 %s) on %s", wf.path, wf.sha256[:12], executor.description)
@@ -278,7 +292,35 @@ def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: s
         return Study(results, directory, report, wf, files)
     finally:
         log.removeHandler(handler)
+        log.setLevel(former_level)
         handler.close()
+
+
+#: ``extra`` of a run's status lines: the terminal shows them at the default ``--log-level warning``.
+_STATUS = {"status": True}
+
+
+def _size(wf: Workflow) -> str:
+    """``13 cases, at least 78 steps (6 per case and more as the excitation lists response runs)``."""
+    from rotorstab.engine.steps import STEPS
+
+    per_case = len(STEPS)  # a fanned-out step has one run at least; how many, its source step decides
+    fanned = [s.name for s in STEPS if s.fan_out]
+    n = len(wf.cases)
+    more = f" and more as the runs of {', '.join(fanned)} become known" if fanned else ""
+    return (f"{n} case{'s' if n != 1 else ''} of {wf.sweep_parameter}, at least {n * per_case} steps "
+            f"({per_case} per case{more})")
+
+
+def _say_executor(workers: int | None, scheduler: str | None) -> None:
+    """Say what is being started before it is: a local cluster takes seconds."""
+    if scheduler:
+        log.info("connecting to the Dask scheduler at %s...", scheduler, extra=_STATUS)
+    elif workers == 0:
+        log.info("running the steps in this process", extra=_STATUS)
+    else:
+        n = workers or os.cpu_count() or 1
+        log.info("starting a local Dask cluster (%d worker%s)...", n, "s" if n != 1 else "", extra=_STATUS)
 
 
 def _assemble(wf: Workflow, directory: Path, report: SweepReport) -> dict[str, Path]:

@@ -103,6 +103,7 @@ class _Sweep:
         self.futures: dict[Any, tuple[CaseOutcome, pipeline.StepSpec, dict, str]] = {}
         self.computed = self.reused = 0
         self.explanations: list[str] = []
+        self._planned: set[str] = set()  # cases whose steps the progress knows
         self.contexts = {
             c.label: pipeline.CaseContext(workflow.rotor, c, workflow.models, workflow.plugin_versions,
                                           workflow.trim, workflow.identification, workflow.seed)
@@ -111,6 +112,9 @@ class _Sweep:
     # -- scheduling ---------------------------------------------------------------------------------
     def schedule(self, outcome: CaseOutcome) -> None:
         """Submit (or take from the cache) every step of the case whose inputs are ready."""
+        if outcome.case.label not in self._planned:
+            self._planned.add(outcome.case.label)
+            self.progress.plan(outcome.case.label, _plan(outcome.runs))
         progressed = True
         while progressed and outcome.status == "pending":
             progressed = False
@@ -123,7 +127,7 @@ class _Sweep:
                 outcome.status = "ok"
                 for done in outcome.steps.values():  # results live in the files now
                     done.value = None
-                self.progress.update(1)
+                self.progress.case_done(outcome.case.label, ok=True)
 
     def _start(self, outcome: CaseOutcome, spec: pipeline.StepSpec) -> bool:
         """Start one step; True if it completed at once (cache hit)."""
@@ -136,7 +140,9 @@ class _Sweep:
         if record is not None:
             outcome.steps[spec.name] = StepDone(key, True, record, path=self.cache.path(case.label, spec.name))
             self.reused += 1
+            self.progress.step_done(case.label, spec.step, reused=True)
             self._count_runs(outcome, spec, lambda: self._load(outcome, spec.name))
+            self._replan(outcome, spec)
             return True
         if self.explain:
             why = "; ".join(self.cache.explain(case.label, spec.name, parts))
@@ -158,6 +164,11 @@ class _Sweep:
             ds = result()
             for row in fanned:
                 outcome.runs[row.name] = row.runs_in(ds)
+
+    def _replan(self, outcome: CaseOutcome, spec: pipeline.StepSpec) -> None:
+        """Give the progress the case's steps again once a finished step decided a number of runs."""
+        if steps.fanned_from(spec.step):
+            self.progress.plan(outcome.case.label, _plan(outcome.runs))
 
     def _value(self, outcome: CaseOutcome, name: str) -> Any:
         done = outcome.steps[name]
@@ -212,7 +223,9 @@ class _Sweep:
                                             hash=ds.attrs["rotorstab_hash"])
         self.computed += 1
         log.info("%s: %s done in %.2f s", case.label, spec.name, record.get("wall_time", 0.0))
+        self.progress.step_done(case.label, spec.step, float(record.get("wall_time", 0.0)))
         self._count_runs(outcome, spec, lambda: ds)
+        self._replan(outcome, spec)
         self.schedule(outcome)
 
     def _hash(self, outcome: CaseOutcome, name: str) -> str:
@@ -227,7 +240,12 @@ class _Sweep:
         outcome.error = f"{type(exc).__name__}: {exc}"
         outcome.traceback = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
         log.error("%s: step %s failed: %s\n%s", outcome.case.label, step, outcome.error, outcome.traceback)
-        self.progress.update(1)
+        self.progress.case_done(outcome.case.label, ok=False)
+
+
+def _plan(runs: dict[str, int]) -> dict[str, int | None]:
+    """Steps of a case by kind, for the progress: 1 per row, a fanned-out row's runs (None until known)."""
+    return {row.name: (runs.get(row.name) if row.fan_out else 1) for row in steps.STEPS}
 
 
 def _case_record(case: Case) -> dict:
@@ -242,6 +260,7 @@ def run_sweep(workflow: Workflow, directory: Path, executor: Executor, *, explai
 
     progress = progress or NullProgress()
     t0 = time.perf_counter()
+    progress.start()  # the clock starts with the sweep, not with the cluster
     sweep = _Sweep(workflow, Path(directory), executor, explain, progress)
     outcomes = [CaseOutcome(case) for case in workflow.cases]
     with deferred_sigint():
