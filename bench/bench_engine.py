@@ -6,6 +6,10 @@ single-worker wall time minus the compute time of the steps (their own wall
 times, from the provenance records), divided by the number of cases; cluster
 start-up is reported separately.
 
+It also measures the time from the start of ``rotorstab run FILE`` (a new process, as the user types it)
+to its first line of output, to the line that the workflow is loaded, and to the Dask dashboard's address
+(the local cluster is up).
+
 Run:  python bench/bench_engine.py   (uses the toy plugins of tests/third_party)
 """
 
@@ -35,6 +39,28 @@ models:
   stability: {plugin: direct_eigen}
 identification: {azimuth_step: 2}
 """
+
+
+def first_output(workflow: Path, out: Path) -> dict[str, float]:
+    """Seconds from the start of ``rotorstab run`` to its status lines on stderr (no terminal: ``--log-level``).
+
+    ``first``: the first line; ``loaded``: the workflow loaded (its cases counted); ``dashboard``: the local
+    cluster started.
+    """
+    cmd = [sys.executable, "-m", "rotorstab.cli", "--log-level", "warning", "run", str(workflow), "--out", str(out),
+           "--workers", "1", "--no-plots"]
+    t0 = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen: dict[str, float] = {}
+    for line in proc.stderr:
+        t = time.perf_counter() - t0
+        seen.setdefault("first", t)
+        if " cases of " in line:
+            seen.setdefault("loaded", t)
+        if "dashboard" in line:
+            seen.setdefault("dashboard", t)
+    proc.wait()
+    return seen
 
 
 def main() -> int:
@@ -74,6 +100,10 @@ def main() -> int:
           f"{writing / len(steps) * 1e3:.0f} ms per file")
     print(f"engine overhead per case {overhead * 1e3:.1f} ms (goal < 50 ms, ratio to goal {overhead / 0.05:.2f}); "
           f"run() overhead incl. cluster start and result assembly {(wall1 - compute) / n * 1e3:.0f} ms/case")
+    starts = [first_output(tmp / "wf.yaml", tmp / f"first{i}") for i in range(3)]
+    best = {k: min(s.get(k, float("nan")) for s in starts) for k in ("first", "loaded", "dashboard")}
+    print(f"rotorstab run, time to first output {best['first']:.2f} s (goal < 1 s), workflow loaded "
+          f"{best['loaded']:.2f} s, local cluster up (dashboard address) {best['dashboard']:.2f} s; best of 3")
     shutil.rmtree(tmp, ignore_errors=True)
     return 0
 

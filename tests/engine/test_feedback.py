@@ -117,9 +117,15 @@ def test_bar_counts_every_step_of_the_toy_sweep(toy_workflow, tmp_path):
     from rotorstab.engine.sweep import run_sweep
     from rotorstab.engine.workflow import load_workflow
 
+    class Recording(SweepBar):
+        def plan(self, case, counts):
+            super().plan(case, counts)
+            seen.append(self.totals())
+
+    seen: list[tuple[int, bool]] = []
     wf = load_workflow(toy_workflow)
     out = io.StringIO()
-    bar = SweepBar(enabled=True, interval=60, file=out)
+    bar = Recording(enabled=True, interval=60, file=out)
     report = run_sweep(wf, tmp_path / "out", InProcessExecutor(), progress=bar)
     bar.close()
     n = len(wf.cases)
@@ -128,7 +134,7 @@ def test_bar_counts_every_step_of_the_toy_sweep(toy_workflow, tmp_path):
     assert bar.cases == (n, n)
     text = out.getvalue()
     assert f"steps {report.computed}/{report.computed}, cases {n}/{n}" in text
-    assert f"/~{n * 6}" in text  # before the first excitation: one response run per case guessed
+    assert (n * 6, True) in seen  # before the first excitation: one response run per case guessed
     # a rerun reuses every step: all done at once, no estimate from work that was not done
     again = StepEstimate()
     report2 = run_sweep(wf, tmp_path / "out", InProcessExecutor(), progress=again)

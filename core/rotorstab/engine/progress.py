@@ -114,17 +114,24 @@ class StepEstimate(NullProgress):
             self._ended[case] = ok
 
     # -- what the bar shows -------------------------------------------------------------------------
-    def _runs_guess(self, kind: str) -> float:
+    def _guesses(self) -> dict[str, float]:
         """Runs of a fanned-out step not known yet: the mean over the cases that know theirs (1 if none)."""
-        known = [p[kind] for p in self._plans.values() if p.get(kind) is not None]
-        return sum(known) / len(known) if known else 1.0
+        known: dict[str, list[int]] = defaultdict(list)
+        unknown: set[str] = set()
+        for plan in self._plans.values():
+            for kind, n in plan.items():
+                if n is None:
+                    unknown.add(kind)
+                else:
+                    known[kind].append(n)
+        return {k: sum(known[k]) / len(known[k]) if known[k] else 1.0 for k in unknown}
 
-    def _case_counts(self, case: str) -> tuple[dict[str, float], bool]:
+    def _case_counts(self, case: str, guesses: Mapping[str, float]) -> tuple[dict[str, float], bool]:
         """kind -> steps of the case (a guess for unknown runs), and whether any count is a guess."""
         counts, guessed = {}, False
         for kind, n in self._plans[case].items():
             if n is None:
-                counts[kind], guessed = self._runs_guess(kind), True
+                counts[kind], guessed = guesses[kind], True
             else:
                 counts[kind] = float(n)
         return counts, guessed
@@ -133,11 +140,12 @@ class StepEstimate(NullProgress):
         """(steps in all, whether that includes a guess of runs not known yet)."""
         with self._lock:
             total, guessed = 0.0, False
+            guesses = self._guesses()
             for case in self._plans:
                 if self._ended.get(case) is False:  # failed: only what it did
                     total += self._done[case]
                     continue
-                counts, g = self._case_counts(case)
+                counts, g = self._case_counts(case, guesses)
                 total += sum(counts.values())
                 guessed |= g
             return max(int(round(total)), self.steps_done), guessed
@@ -168,16 +176,17 @@ class StepEstimate(NullProgress):
                 return None
             overall = work_done / n_computed
             mean = {k: self._time[k] / c for k, c in self._computed.items()}
+            guesses = self._guesses()
             work_left = 0.0
             for case in self._plans:
                 if case in self._ended:
                     continue
-                counts, _ = self._case_counts(case)
+                counts, _ = self._case_counts(case, guesses)
                 for kind, n in counts.items():
                     left = max(0.0, n - self._done_kind[case][kind])
                     work_left += left * mean.get(kind, overall)
             if work_done <= 0:  # steps too fast to time: count them instead
-                left = sum(max(0.0, sum(self._case_counts(c)[0].values()) - self._done[c])
+                left = sum(max(0.0, sum(self._case_counts(c, guesses)[0].values()) - self._done[c])
                            for c in self._plans if c not in self._ended)
                 return elapsed * left / max(self.steps_done, 1)
             return work_left * elapsed / work_done
@@ -228,6 +237,7 @@ class SweepBar(StepEstimate):
                          bar_format="steps {n_fmt}/{total_fmt}, cases {cases} |{bar}| "
                                     "[elapsed {clock}, remaining {estimate}]")
         self._stop = threading.Event()
+        self._drawn = -1.0  # time.monotonic() of the last drawing
         self._thread: threading.Thread | None = None
         if not self.disabled:
             self._thread = threading.Thread(target=self._tick, args=(interval,), name="rotorstab-progress",
@@ -238,9 +248,17 @@ class SweepBar(StepEstimate):
         while not self._stop.wait(interval):
             self._redraw()
 
-    def _redraw(self) -> None:
+    def _redraw(self, soon: bool = False) -> None:
+        """Draw the bar; ``soon``: after a report of the sweep, skipped if drawn less than 0.1 s ago.
+
+        The counts cost a pass over the cases: a sweep of many fast (cached) steps must not pay one per step.
+        """
         if self.disabled:
             return
+        now = time.monotonic()
+        if soon and now - self._drawn < 0.1:
+            return
+        self._drawn = now
         total, _ = self.totals()
         self._bar.total = total
         self._bar.n = self.steps_done
@@ -248,15 +266,15 @@ class SweepBar(StepEstimate):
 
     def plan(self, case: str, counts: Mapping[str, int | None]) -> None:
         super().plan(case, counts)
-        self._redraw()
+        self._redraw(soon=True)
 
     def step_done(self, case: str, kind: str, seconds: float = 0.0, reused: bool = False) -> None:
         super().step_done(case, kind, seconds, reused)
-        self._redraw()
+        self._redraw(soon=True)
 
     def case_done(self, case: str, ok: bool = True) -> None:
         super().case_done(case, ok)
-        self._redraw()
+        self._redraw(soon=True)
 
     def close(self) -> None:
         self._stop.set()
