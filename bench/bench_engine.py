@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 import platform
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -45,7 +46,7 @@ def first_output(workflow: Path, out: Path) -> dict[str, float]:
     """Seconds from the start of ``rotorstab run`` to its status lines on stderr (no terminal: ``--log-level``).
 
     ``first``: the first line; ``loaded``: the workflow loaded (its cases counted); ``dashboard``: the local
-    cluster started.
+    cluster started (the run is interrupted then).
     """
     cmd = [sys.executable, "-m", "rotorstab.cli", "--log-level", "warning", "run", str(workflow), "--out", str(out),
            "--workers", "1", "--no-plots"]
@@ -59,6 +60,7 @@ def first_output(workflow: Path, out: Path) -> dict[str, float]:
             seen.setdefault("loaded", t)
         if "dashboard" in line:
             seen.setdefault("dashboard", t)
+            proc.send_signal(signal.SIGINT)  # what comes after is the sweep, measured above
     proc.wait()
     return seen
 
