@@ -173,6 +173,7 @@ def test_first_line_comes_before_loading_and_the_cluster(toy_workflow, tmp_path,
     assert lines[1] == (f"rotorstab: {toy_workflow}: 3 cases of collective_pitch, at least 18 steps (6 per case and "
                         "more as the runs of response become known)")
     assert lines[2:] == ["rotorstab: starting a local Dask cluster (2 workers)..."]
+    assert capsys.readouterr().err.splitlines()[-1] == "rotorstab: writing the result files..."
 
 
 def test_dashboard_is_shown_and_logged(toy_workflow, tmp_path, capsys, monkeypatch):
@@ -227,6 +228,8 @@ def test_status_lines_show_on_a_terminal_by_default(monkeypatch, capsys):
     monkeypatch.setattr("sys.stderr.isatty", lambda: True)
     assert handler.filter(record) and not handler.filter(warning)
     assert TerminalLogHandler(logging.WARNING).format(warning) == "rotorstab: warning: odd"
+    warning.terminal = False  # a workflow warning the command line has printed already
+    assert not TerminalLogHandler(logging.DEBUG).filter(warning)
 
 
 def test_log_file_follows_a_lower_level(tmp_path):

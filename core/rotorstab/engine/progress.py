@@ -305,6 +305,7 @@ class TerminalLogHandler(logging.Handler):
         ``extra={"status": True}``: what runs, the cluster, its dashboard) while it is ``WARNING`` or lower.
         None (the command line without ``--log-level``): only the status lines, and only when stderr is a
         terminal, as the progress bar; the command reports warnings and errors in its own words, once.
+        Records logged with ``extra={"terminal": False}`` (already said by the command) never pass.
     """
 
     def __init__(self, level: int | None = None) -> None:
@@ -313,6 +314,8 @@ class TerminalLogHandler(logging.Handler):
         self.setFormatter(logging.Formatter("rotorstab: %(message)s"))
 
     def filter(self, record: logging.LogRecord) -> bool:
+        if getattr(record, "terminal", True) is False:  # said on the terminal in other words already
+            return False
         status = bool(getattr(record, "status", False))
         if self.threshold is None:
             return status and sys.stderr.isatty()

@@ -257,8 +257,8 @@ def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: s
     handler, former_level = _setup_log(directory)
     t0 = time.perf_counter()
     try:
-        for warning in wf.warnings:
-            log.warning(warning)
+        for warning in wf.warnings:  # the command line has printed them already: not again on the terminal
+            log.warning(warning, extra={"terminal": False})
         workers = workers if workers is not None else wf.execution.get("workers")
         scheduler = scheduler or wf.execution.get("scheduler")
         log.info("%s: %s", wf.path, _size(wf), extra=_STATUS)
@@ -277,6 +277,7 @@ def _run_locked(wf: Workflow, directory: Path, workers: int | None, scheduler: s
             executor.close()
             if stopped:  # after the close: no worker is writing any more when the partial files go
                 _remove_partial(directory)
+        log.info("writing the result files...", extra=_STATUS)  # seconds after the bar's end: say why
         files = _assemble(wf, directory, report)
         make_plots = wf.output.get("plots", True) if plots is None else plots
         if make_plots:
