@@ -238,6 +238,7 @@ class SweepBar(StepEstimate):
                                     "[elapsed {clock}, remaining {estimate}]")
         self._stop = threading.Event()
         self._drawn = -1.0  # time.monotonic() of the last drawing
+        self._drawing = threading.Lock()
         self._thread: threading.Thread | None = None
         if not self.disabled:
             self._thread = threading.Thread(target=self._tick, args=(interval,), name="rotorstab-progress",
@@ -255,14 +256,15 @@ class SweepBar(StepEstimate):
         """
         if self.disabled:
             return
-        now = time.monotonic()
-        if soon and now - self._drawn < 0.1:
-            return
-        self._drawn = now
-        total, _ = self.totals()
-        self._bar.total = total
-        self._bar.n = self.steps_done
-        self._bar.refresh()
+        with self._drawing:  # the clock thread and the sweep: one drawing at a time, counts never going back
+            now = time.monotonic()
+            if soon and now - self._drawn < 0.1:
+                return
+            self._drawn = now
+            total, _ = self.totals()
+            self._bar.total = total
+            self._bar.n = self.steps_done
+            self._bar.refresh()
 
     def plan(self, case: str, counts: Mapping[str, int | None]) -> None:
         super().plan(case, counts)
