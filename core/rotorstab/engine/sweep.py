@@ -255,7 +255,11 @@ def _case_record(case: Case) -> dict:
 
 def run_sweep(workflow: Workflow, directory: Path, executor: Executor, *, explain: bool = False,
               progress: Any = None) -> SweepReport:
-    """Run (or resume) every case of the workflow; never raises for a failing case."""
+    """Run (or resume) every case of the workflow; never raises for a failing case.
+
+    ``progress`` is told each case's steps, each step done and each case ended
+    (:class:`~rotorstab.engine.progress.StepEstimate`, :class:`~rotorstab.engine.progress.SweepBar`).
+    """
     from rotorstab.engine.progress import NullProgress
 
     progress = progress or NullProgress()
