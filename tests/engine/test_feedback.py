@@ -248,3 +248,16 @@ def test_log_file_follows_a_lower_level(tmp_path):
         handler.close()
     finally:
         logger.setLevel(former)
+
+
+def test_a_local_cluster_has_a_dashboard():
+    """Its address as the scheduler serves it (None only where distributed cannot serve one)."""
+    from rotorstab.engine.executors import DaskExecutor
+
+    executor = DaskExecutor(workers=1)
+    try:
+        assert executor.dashboard == dashboard_link(executor.client)
+        assert executor.dashboard is None or (executor.dashboard.startswith("http://")
+                                              and executor.dashboard.endswith("/status"))
+    finally:
+        executor.close()
