@@ -112,9 +112,7 @@ class _Sweep:
     # -- scheduling ---------------------------------------------------------------------------------
     def schedule(self, outcome: CaseOutcome) -> None:
         """Submit (or take from the cache) every step of the case whose inputs are ready."""
-        if outcome.case.label not in self._planned:
-            self._planned.add(outcome.case.label)
-            self.progress.plan(outcome.case.label, _plan(outcome.runs))
+        self.plan(outcome)
         progressed = True
         while progressed and outcome.status == "pending":
             progressed = False
@@ -128,6 +126,12 @@ class _Sweep:
                 for done in outcome.steps.values():  # results live in the files now
                     done.value = None
                 self.progress.case_done(outcome.case.label, ok=True)
+
+    def plan(self, outcome: CaseOutcome) -> None:
+        """Tell the progress the steps of a case, once (again by :meth:`_replan` when a count of runs is known)."""
+        if outcome.case.label not in self._planned:
+            self._planned.add(outcome.case.label)
+            self.progress.plan(outcome.case.label, _plan(outcome.runs))
 
     def _start(self, outcome: CaseOutcome, spec: pipeline.StepSpec) -> bool:
         """Start one step; True if it completed at once (cache hit)."""
@@ -267,6 +271,8 @@ def run_sweep(workflow: Workflow, directory: Path, executor: Executor, *, explai
     progress.start()  # the clock starts with the sweep, not with the cluster
     sweep = _Sweep(workflow, Path(directory), executor, explain, progress)
     outcomes = [CaseOutcome(case) for case in workflow.cases]
+    for outcome in outcomes:  # the whole sweep's steps on the bar from the start, not case by case
+        sweep.plan(outcome)
     with deferred_sigint():
         for outcome in outcomes:
             try:
