@@ -20,7 +20,8 @@ import rotorstab
 from rotorstab.engine.workflow import load_workflow
 from rotorstab.post import figures as fg
 from rotorstab.post import poles as pl
-from rotorstab.post.plots import lag_decay_plot, pole_map_plot, root_locus_plot, save_figure
+from rotorstab.post.plots import campbell_plot, lag_decay_plot, pole_map_plot, root_locus_plot, save_figure
+from rotorstab.post.plots import poles as pl_plots
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -224,9 +225,44 @@ def test_root_locus_draws_every_structural_pole_of_the_sweep():
     assert len(pts) == 2 * 5
     lag = pts[np.isclose(pts[:, 1], 25.0)]
     np.testing.assert_allclose(sorted(lag[:, 0]), sorted(-decay))
-    # one grey track per mode label, plus the imaginary axis
-    assert len(ax.lines) == 2 + 1
+    # one grey track per mode label, plus the imaginary axis (besides the constant damping-ratio lines)
+    assert len([line for line in ax.lines if not _is_damping_ratio_line(line)]) == 2 + 1
     assert fig.axes[1].get_ylabel() == "collective pitch (deg)"  # the colour bar: the sweep
+
+
+def _is_damping_ratio_line(line) -> bool:
+    return (line.get_gid() or "").startswith("damping_ratio:")
+
+
+@pytest.mark.parametrize("plot", [lambda res: pole_map_plot(res, 6.0), root_locus_plot])
+def test_constant_damping_ratio_lines(plot):
+    # reference: the definition of the damping ratio of a pole lambda = sigma + i omega, zeta = -sigma / |lambda|,
+    # evaluated at every vertex of each line (f = omega / 2 pi in Hz on the ordinate)
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    ax = plot(res).axes[0]
+    lines = [line for line in ax.lines if _is_damping_ratio_line(line)]
+    assert [float(line.get_gid().split(":")[1]) for line in lines] == list(pl_plots.DAMPING_RATIOS)
+    for line in lines:
+        zeta = float(line.get_gid().split(":")[1])
+        sigma, f = line.get_xdata()[1:], line.get_ydata()[1:]  # the first vertex is the origin
+        np.testing.assert_allclose(-sigma / np.hypot(sigma, 2 * np.pi * f), zeta, rtol=1e-12)
+        # the line stays within the axes, which it does not widen
+        assert sigma.min() >= ax.get_xlim()[0] - 1e-9 and f.max() <= ax.get_ylim()[1] + 1e-9
+
+
+def test_campbell_marks_the_operating_speed():
+    # reference: the operating rotor speed the dataset carries (rad/s), shown in rpm
+    rpm = np.linspace(0.0, 1000.0, 11)
+    ds = xr.Dataset({"frequency": (("rotor_speed", "mode"), np.outer(1.0 + rpm / 1000.0, [5.0, 25.0]))},
+                    coords={"rotor_speed": rpm * np.pi / 30.0, "rotor_speed_rpm": ("rotor_speed", rpm),
+                            "mode": ["flap1", "lag1"]},
+                    attrs={"operating_rotor_speed": 900.0 * np.pi / 30.0})
+    ax = campbell_plot(ds).axes[0]
+    marks = [line for line in ax.lines if line.get_gid() == "operating_speed"]
+    assert len(marks) == 1 and np.allclose(marks[0].get_xdata(), 900.0)
+    assert any(t.get_text().strip() == "operating 900 rpm" for t in ax.texts)
+    ax = campbell_plot(ds, operating_rpm=500.0).axes[0]
+    assert np.allclose([line for line in ax.lines if line.get_gid() == "operating_speed"][0].get_xdata(), 500.0)
 
 
 def test_lag_decay_plot_lines_match_the_poles():

@@ -12,6 +12,9 @@ from rotorstab.post.plots.base import axes_of
 __all__ = ["campbell_plot"]
 
 
+_RAD_PER_RPM = 2.0 * np.pi / 60.0
+
+
 def _per_rev_lines(ax: Any, rpm: np.ndarray, top: float, max_per_rev: int) -> None:
     for n in range(1, max_per_rev + 1):
         f = n * rpm / 60.0
@@ -33,8 +36,17 @@ def _measured_points(ax: Any, measured: dict, colors: dict[str, str]) -> None:
                 label="measured" if k == 0 else None)
 
 
+def _operating_speed(ax: Any, rpm: float, top: float) -> None:
+    """The operating rotor speed as a vertical line with its value, the label inside the axes."""
+    ax.axvline(rpm, color="0.2", lw=1.0, ls="-.", zorder=2, gid="operating_speed", label="_nolegend_")
+    lo, hi = ax.get_xlim()
+    right = rpm > lo + 0.6 * (hi - lo)  # near the right edge the label goes to the left of the line
+    ax.text(rpm, 0.97 * top, f" operating {rpm:.0f} rpm ", rotation=90, va="top", fontsize=7, color="0.2",
+            ha="right" if right else "left")
+
+
 def campbell_plot(ds: xr.Dataset, measured: dict | None = None, max_per_rev: int = 6, title: str | None = None,
-                  ax: Any = None) -> Any:
+                  ax: Any = None, operating_rpm: float | None = None) -> Any:
     """Campbell diagram of a :func:`rotorstab.engine.campbell.campbell` dataset.
 
     Parameters
@@ -50,11 +62,15 @@ def campbell_plot(ds: xr.Dataset, measured: dict | None = None, max_per_rev: int
         Default: the rotor name and the collective pitch of ``ds``.
     ax : matplotlib Axes, optional
         Draw into it; default a new figure.
+    operating_rpm : float, optional
+        The operating rotor speed (rpm), marked by a vertical line; default the dataset's
+        ``operating_rotor_speed`` attribute (rad/s, written into ``modes.nc``), none without either.
 
     Returns
     -------
     matplotlib.figure.Figure
-        One line per mode, ``max_per_rev`` dashed per-rev lines, one marker per measured frequency.
+        One line per mode, ``max_per_rev`` dashed per-rev lines, one marker per measured frequency, the
+        operating speed.
     """
     fig, (ax,) = axes_of(ax, 1, (7.5, 5.5), dpi=120)
     rpm = ds["rotor_speed_rpm"].values
@@ -68,6 +84,9 @@ def campbell_plot(ds: xr.Dataset, measured: dict | None = None, max_per_rev: int
         _measured_points(ax, measured, colors)
     ax.set_xlim(rpm.min(), rpm.max() if rpm.max() > rpm.min() else rpm.min() + 1)
     ax.set_ylim(0.0, top)
+    operating = ds.attrs.get("operating_rotor_speed") if operating_rpm is None else operating_rpm * _RAD_PER_RPM
+    if operating is not None and np.isfinite(operating):
+        _operating_speed(ax, float(operating) / _RAD_PER_RPM, top)
     ax.set_xlabel("rotor speed (rpm)")
     ax.set_ylabel("natural frequency (Hz)")
     ax.set_title(title or f"Campbell diagram - {ds.attrs.get('rotor', 'rotor')}, "

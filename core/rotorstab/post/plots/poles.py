@@ -21,7 +21,7 @@ from rotorstab.post.poles import (
     sweep_label,
 )
 
-__all__ = ["pole_map_plot", "root_locus_plot", "lag_decay_plot"]
+__all__ = ["pole_map_plot", "root_locus_plot", "lag_decay_plot", "damping_ratio_lines", "DAMPING_RATIOS"]
 
 _SYSTEMS = (  # system, marker, colour, legend
     ("complete", "o", "black", "complete system"),
@@ -30,6 +30,8 @@ _SYSTEMS = (  # system, marker, colour, legend
     ("structural", "s", "tab:blue", "structure without aerodynamics"),
 )
 _RE_LABEL = "real part of the eigenvalue, Re(lambda) (1/s)"
+#: constant damping-ratio lines drawn on the pole map and the root locus
+DAMPING_RATIOS = (0.01, 0.02, 0.05, 0.2)
 _F_LABEL = "frequency, Im(lambda)/2pi (Hz)"
 
 
@@ -41,6 +43,37 @@ def _marker_style(system: str, marker: str, colour: str, scale: float = 1.0) -> 
         return {"marker": "s", "s": 36 * scale, "facecolors": "none", "edgecolors": colour, "zorder": 3}
     return {"marker": marker, "s": 90 * scale, "facecolors": colour, "edgecolors": colour, "alpha": 0.8,
             "zorder": 4}
+
+
+def damping_ratio_lines(ax: Any, ratios: tuple[float, ...] = DAMPING_RATIOS) -> list[Any]:
+    """Lines of constant damping ratio on axes of (Re(lambda) in 1/s, frequency in Hz), within their limits.
+
+    A pole ``lambda = sigma + i omega`` has the damping ratio ``zeta = -sigma / |lambda|``, so constant
+    ``zeta`` is the ray ``f = omega / 2 pi = -sigma sqrt(1 - zeta^2) / (2 pi zeta)`` from the origin into the
+    stable half-plane.  Drawn after the limits are set, and without changing them.
+
+    Returns
+    -------
+    list of matplotlib Line2D
+        One per ratio that enters the axes (gid ``damping_ratio:<zeta>``).
+    """
+    lo, f_hi = ax.get_xlim()[0], ax.get_ylim()[1]
+    lines = []
+    if lo >= 0.0 or f_hi <= 0.0:
+        return lines
+    ax.set_autoscale_on(False)
+    for k, zeta in enumerate(ratios):
+        slope = np.sqrt(1.0 - zeta**2) / (2.0 * np.pi * zeta)  # Hz per (1/s) of -sigma
+        sigma_end = max(lo, -f_hi / slope)  # the ray leaves through the left edge or the top
+        x, y = np.array([0.0, sigma_end]), np.array([0.0, -sigma_end * slope])
+        line, = ax.plot(x, y, color="0.55", lw=0.6, ls=":", zorder=1, gid=f"damping_ratio:{zeta:g}",
+                        label="constant damping ratio" if k == 0 else "_nolegend_")
+        # short labels just inside the end of each ray, so that neighbouring rays' labels do not overlap
+        top = sigma_end > lo
+        ax.annotate(f"{100 * zeta:g}%", (x[1], y[1]), fontsize=6, color="0.4", ha="center" if top else "left",
+                    va="top" if top else "center", xytext=(0, -2) if top else (2, 0), textcoords="offset points")
+        lines.append(line)
+    return lines
 
 
 def _nearest_structural(p: dict, crit: dict) -> int | None:
@@ -146,6 +179,7 @@ def pole_map_plot(results: xr.Dataset, case: float | None = None, ax: Any = None
         title += f"\n({hidden} faster aerodynamic poles off scale, not shown)"
     main.set_title(title, fontsize=10)
     main.grid(alpha=0.3)
+    damping_ratio_lines(main)
     main.legend(fontsize=8, loc="upper left")
     if len(axes) > 1 and crit is not None:
         _critical_zoom(main, axes[1], systems, crit)
@@ -187,6 +221,7 @@ def root_locus_plot(results: xr.Dataset, system: str = "collective", ax: Any = N
     lo, hi = ax.get_xlim()
     ax.set_xlim(lo, hi + 0.15 * (hi - lo))  # room for the labels at the right end of the tracks
     fig.colorbar(sc, ax=ax, label=sweep_label(results, dim))
+    damping_ratio_lines(ax)
     ax.set_xlabel(_RE_LABEL)
     ax.set_ylabel(_F_LABEL)
     which = "collective subsystem" if system == "collective" else f"{system} system"
