@@ -478,6 +478,9 @@ def test_unreadable_polar_file_is_an_input_error(capsys, tmp_path):
     (tmp_path / "rotors" / "polars" / "n12.dat").write_text("reynolds: 1.0e+6\n0 0.1\n")
     msg = _fails(capsys, path)
     assert f"{tmp_path / 'rotors' / 'toy_rotor.yaml'}:6: airfoil: cannot read the polar " in msg
+    # the polar's own error names its file and line: the message says the path once, with that line
+    polar = tmp_path / "rotors" / "polars" / "n12.dat"
+    assert msg.count(str(polar)) == 1 and f"{polar}:" in msg
 
 
 def _docs_test():

@@ -32,6 +32,7 @@ from typing import Any
 import yaml
 
 from rotorstab.airfoil import load_polar, resolve_airfoil
+from rotorstab.airfoil.errors import PolarFileError
 from rotorstab.engine import yamlio
 from rotorstab.engine.registry import Registry, get_registry
 from rotorstab.engine.schema import apply_defaults, check_finite, did_you_mean, key_path, line_of, validate
@@ -454,6 +455,8 @@ def load_rotor(spec: str | dict, file: str, lines: dict, base: Path,
         load_polar(airfoil)
     except FileNotFoundError as exc:
         raise InputError(rfile, akey, f"{exc}; a relative path is relative to {relative_to}", aline) from None
+    except PolarFileError as exc:  # it names the polar file and its line already
+        raise InputError(rfile, akey, f"cannot read the polar {exc}", aline) from None
     except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise InputError(rfile, akey, f"cannot read the polar {airfoil}: {exc}", aline) from None
     rotor = dataclasses.replace(rotor, airfoil=airfoil)
