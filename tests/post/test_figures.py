@@ -346,3 +346,31 @@ def test_trim_plots_draw_the_trim_results():
     assert ax.get_xlabel() == "r/R (1)" and ax.get_ylabel() == "induced velocity, positive down (m/s)"
     np.testing.assert_allclose(ax.lines[0].get_ydata(), 7.0 * station)
     assert "collective pitch 6 deg" in ax.get_title()
+
+
+def _inside_the_figure(fig) -> bool:
+    """Every drawn artist (labels, titles, tick labels, annotations, legends) within the figure's extent."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    tight = fig.get_tightbbox(canvas.get_renderer())  # inches, what is drawn
+    width, height = fig.get_size_inches()
+    return tight.x0 >= 0.0 and tight.y0 >= 0.0 and tight.x1 <= width and tight.y1 <= height
+
+
+def test_no_label_is_clipped():
+    # reference: the figure's own extent; anything drawn outside it would be cut off in the PNG
+    res = synthetic_results(np.linspace(0.5, 4.0, 5), np.linspace(0.0, 12.0, 5))
+    rpm = np.linspace(0.0, 1000.0, 11)
+    modes = xr.Dataset({"frequency": (("rotor_speed", "mode"), np.outer(1.0 + rpm / 1000.0, [5.0, 25.0, 60.0]))},
+                       coords={"rotor_speed": rpm * np.pi / 30.0, "rotor_speed_rpm": ("rotor_speed", rpm),
+                               "mode": ["flap1", "lag1", "torsion1"]},
+                       attrs={"operating_rotor_speed": 1000.0 * np.pi / 30.0, "rotor": "test"})
+    figures = {"pole map": pole_map_plot(res, 6.0), "root locus": root_locus_plot(res),
+               "lag decay": lag_decay_plot({"bem": res, "llfw": res}), "campbell": campbell_plot(modes)}
+    assert [name for name, fig in figures.items() if not _inside_the_figure(fig)] == []
+    # the check sees a clipped label: a title pushed past the right edge
+    clipped = campbell_plot(modes)
+    clipped.axes[0].set_title("x" * 400)
+    assert not _inside_the_figure(clipped)
