@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
+from rotorstab.engine import provenance
 from rotorstab.engine.modes import HOW_TO_MAKE
 from rotorstab.engine.study_files import load_study
 from rotorstab.post import figures as fg
@@ -108,13 +109,6 @@ def paper_findings(data: dict[str, xr.Dataset | None]) -> list[Finding]:
 
 # --------------------------------------------------------------------------- the study's workflow and modes
 
-def _provenance(ds: xr.Dataset | None) -> dict:
-    try:
-        return json.loads(ds.attrs.get("provenance", "{}")) if ds is not None else {}
-    except (TypeError, ValueError):
-        return {}
-
-
 def workflow_of(results: xr.Dataset | None) -> Any:
     """The workflow of a study: its file if it still exists, else rebuilt from the text the results embed.
 
@@ -125,7 +119,7 @@ def workflow_of(results: xr.Dataset | None) -> Any:
 
     from rotorstab.engine.workflow import load_workflow
 
-    prov = _provenance(results)
+    prov = provenance.read(results, missing_ok=True)
     path = (prov.get("workflow") or {}).get("path")
     if path and Path(path).exists():
         return load_workflow(path)
@@ -335,7 +329,7 @@ def _workflow_path(prov: dict) -> str | None:
 
 
 def _header(res: xr.Dataset | None, sources: dict[str, Path | None]) -> list[str]:
-    prov = _provenance(res)
+    prov = provenance.read(res, missing_ok=True)
     wf_path = _workflow_path(prov)
     args = [str(sources["bem"])] + [f"--{k} {sources[k]}" for k in ("llfw", "previous", "notes") if sources.get(k)]
     wf = prov.get("workflow") or {}

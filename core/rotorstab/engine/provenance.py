@@ -255,12 +255,21 @@ def attach(ds: xr.Dataset, doc: dict[str, Any], workflow_text: str, title: str) 
     return ds
 
 
-def read(ds: xr.Dataset) -> dict[str, Any]:
-    """The provenance document of a dataset (as written by :func:`attach`)."""
-    text = ds.attrs.get("provenance")
-    if not text:
-        raise ValueError("this dataset carries no rotorstab provenance")
-    return json.loads(text)
+def read(ds: xr.Dataset | None, *, missing_ok: bool = False) -> dict[str, Any]:
+    """The provenance document of a dataset (as written by :func:`attach`).
+
+    With ``missing_ok``, an empty document for no dataset, one without provenance or one whose provenance
+    is not JSON (what a report needs of a partial or foreign file) instead of the :class:`ValueError`.
+    """
+    text = ds.attrs.get("provenance") if ds is not None else None
+    try:
+        if not text:
+            raise ValueError("this dataset carries no rotorstab provenance")
+        return json.loads(text)
+    except (TypeError, ValueError):
+        if missing_ok:
+            return {}
+        raise
 
 
 def format_text(doc: dict[str, Any]) -> str:

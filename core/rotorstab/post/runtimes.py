@@ -10,7 +10,6 @@ before that record existed has them only in its log ``rotorstab.log`` (its ``run
 
 from __future__ import annotations
 
-import json
 import os
 import re
 from datetime import datetime
@@ -19,30 +18,24 @@ from typing import Any
 
 import xarray as xr
 
+from rotorstab.engine import provenance
+from rotorstab.engine.steps import kind_of
+
 __all__ = ["run_times", "step_records", "log_wall_time"]
-
-
-def _provenance(ds: xr.Dataset | None) -> dict:
-    if ds is None:
-        return {}
-    try:
-        return json.loads(ds.attrs.get("provenance", "{}"))
-    except (TypeError, ValueError):
-        return {}
 
 
 def _open_provenance(path: Path) -> dict:
     from rotorstab.engine.results import open_dataset
 
     try:
-        return _provenance(open_dataset(path))
+        return provenance.read(open_dataset(path), missing_ok=True)
     except Exception:  # unreadable cache file: no record
         return {}
 
 
 def step_records(directory: str | Path, results: xr.Dataset | None = None) -> list[dict]:
     """The step records of a study: those of the assembled ``results`` if given, else the case files' own."""
-    prov = _provenance(results)
+    prov = provenance.read(results, missing_ok=True)
     # the assembled results.nc lists every step; anything else (a rebuilt dataset) does not
     steps = list(prov.get("steps") or []) if prov.get("kind") == "results" else []
     if not steps:
@@ -109,12 +102,14 @@ def run_times(directory: str | Path, results: xr.Dataset | None = None) -> dict[
             computed += 1
         cases.add(rec.get("case"))
         step = str(rec.get("step"))
-        entry = by_step.setdefault("response" if step.startswith("response") else step, [0.0, 0])
+        kind = kind_of(step)
+        entry = by_step.setdefault(kind.name if kind is not None else step, [0.0, 0])
         entry[0] += _wall(directory, rec)
         entry[1] += 1
-    run = _provenance(results).get("run")
+    prov = provenance.read(results, missing_ok=True)
+    run = prov.get("run")
     wall, executor = (run.get("sweep_wall_time"), run.get("executor")) if run else log_wall_time(directory)
-    env = _provenance(results).get("environment") or {}
+    env = prov.get("environment") or {}
     machine = f"{env.get('host', '?')}, {env.get('platform', '?')}, {os.cpu_count()} cpus (the reporting machine)"
     return {"by_step": by_step, "total": sum(v[0] for v in by_step.values()), "computed": computed,
             "reused": reused, "wall": wall, "cases": len(cases), "executor": executor, "machine": machine}
