@@ -39,7 +39,7 @@ from typing import Any
 import netCDF4
 import xarray as xr
 
-__all__ = ["key_of", "StepCache", "explain_change", "store_step", "reuse_record", "file_bytes_sha256"]
+__all__ = ["key_of", "StepCache", "explain_change", "store_step", "reuse_record", "file_bytes_sha256", "stored_record"]
 
 log = logging.getLogger("rotorstab")
 
@@ -217,7 +217,7 @@ def _check(path: Path, key: str, file_sha256: str | None) -> tuple[str | None, d
             if content != recorded:
                 return (f"its content does not match the checksum recorded when it was written "
                         f"(recorded {recorded[7:19]}, found {content[7:19]})"), None
-            original = _stored_record(str(nc.getncattr("provenance"))) if "provenance" in attrs else None
+            original = stored_record(str(nc.getncattr("provenance"))) if "provenance" in attrs else None
     except Exception as exc:  # HDF5 reports damage as many kinds of error; all mean "do not trust it"
         return f"it cannot be read ({type(exc).__name__}: {exc})", None
     return None, original
@@ -232,11 +232,11 @@ def file_bytes_sha256(path: str | Path) -> str:
     return h.hexdigest()
 
 
-def _stored_record(provenance_text: str) -> dict | None:
+def stored_record(provenance_text: str) -> dict | None:
     """The record of the computing run in a step file's provenance document (one step per step file)."""
     try:
         steps = json.loads(provenance_text).get("steps") or []
-    except (ValueError, AttributeError):
+    except (ValueError, TypeError, AttributeError):
         return None
     return steps[0] if len(steps) == 1 and isinstance(steps[0], dict) else None
 

@@ -27,6 +27,7 @@ from typing import Any
 import xarray as xr
 
 from rotorstab.engine import steps
+from rotorstab.engine.cache import stored_record
 from rotorstab.engine.provenance import engine_identity, now
 from rotorstab.engine.registry import get_registry
 from rotorstab.engine.steps import CaseContext, airfoil_identity, multiblade_structure, named_files
@@ -202,8 +203,7 @@ def _record_of(ds: xr.Dataset) -> dict | None:
         if "rotorstab_step" in ds.attrs:
             return json.loads(ds.attrs["rotorstab_step"])
         if "provenance" in ds.attrs:
-            records = json.loads(ds.attrs["provenance"]).get("steps") or []
-            return records[0] if len(records) == 1 else None
+            return stored_record(ds.attrs["provenance"])
     except (ValueError, TypeError, AttributeError):  # a plugin's own attribute of that name: no record
         return None
     return None
