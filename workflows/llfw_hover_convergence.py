@@ -65,6 +65,10 @@ SWEEP = tuple(float(c) for c in range(13))
 ROOT_SWEEP = tuple(float(c) for c in range(6, 13))
 #: the root treatments compared there (option overrides)
 ROOT_TREATMENTS = {"root vortex free": {"root_vortex": "free"}, "hub vortex": {"root_vortex": "hub"}}
+#: the wake of llfw 0.4.0 and earlier, which the labels of ``convergence``, ``root`` and ``collective`` name
+#: unless they name the hub vortex or a descent ("default": these; the plugin's defaults since 0.5.0 are the
+#: run "hub vortex, accelerating descent"), so that their CSVs in docs/data are reproduced
+WAKE_040 = {"root_vortex": "free", "far_wake_descent": "slipstream"}
 #: the variants run at 3 and 12 degree (all of them at 6)
 SHORT = ("default", "kept wake x2")
 #: the variants run at 6 degree (``--all``: every variant at every collective)
@@ -90,7 +94,7 @@ STATIONS = np.array([0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9])
 
 
 def variants(defaults: dict) -> dict[str, dict]:
-    """Option overrides of each run, by label (the defaults are the plugin's)."""
+    """Option overrides of each run, by label, over the plugin's defaults and :data:`WAKE_040`."""
     d = defaults
     # every length of the kept wake doubled: the depths and the age backstops
     doubled = {k: 2 * d[k] for k in ("near_wake_depth", "far_wake_depth", "near_wake_revolutions",
@@ -278,7 +282,7 @@ def main(argv: list[str] | None = None) -> None:
     rotor = Rotor.from_dict(yaml.safe_load(ROTOR.read_text()))
     rows = []
     if args.study == "convergence":
-        base = {**(MEASURE if args.average == 8 else measure(args.average)), **args.options}
+        base = {**WAKE_040, **(MEASURE if args.average == 8 else measure(args.average)), **args.options}
         runs = {label: {**base, **change} for label, change in
                 variants(dict(get_registry().create("aerodynamics", "llfw", base).options)).items()}
         path = args.csv or DATA / "llfw_convergence.csv"
@@ -302,7 +306,8 @@ def main(argv: list[str] | None = None) -> None:
         for collective in ROOT_SWEEP:
             for label, change in ROOT_TREATMENTS.items():
                 rows.append({"label": label, "collective": collective,
-                             **_scalars(run(rotor, collective, {**MEASURE, **args.options, **change}))})
+                             **_scalars(run(rotor, collective, {**WAKE_040, **MEASURE, **args.options,
+                                                                 **change}))})
                 _print(rows[-1])
         _write(rows, DATA / "llfw_root.csv")
         plot_root(rows, FIGURES / "llfw_root.png")
@@ -311,7 +316,7 @@ def main(argv: list[str] | None = None) -> None:
             rows.append(_bem_row(rotor, collective))
             for label, options in (("default", {}), ("thin core", {"core_radius": 0.2})):
                 rows.append({"label": label, "collective": collective,
-                             **_scalars(run(rotor, collective, options))})
+                             **_scalars(run(rotor, collective, {**WAKE_040, **options}))})
                 _print(rows[-1])
         _write(rows, DATA / "llfw_collective.csv")
         plot_collective(rows, FIGURES / "llfw_collective.png")

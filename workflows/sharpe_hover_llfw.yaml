@@ -20,9 +20,10 @@ models:
     plugin: llfw
     # The paper's wake resolution (sec. 5): 12 panels, 10 deg steps, vortex lattice for 4 revolutions, then
     # particles; with the hover far-wake closure (prescribed far wake to 2 R below the disk, a semi-infinite
-    # vortex cylinder beyond) instead of dropping particles at 8 revolutions.  With these settings doubling the
-    # kept wake still moves the thrust by 1-3 % (docs/llfw.md, "Hover convergence and validation"; the options
-    # root_vortex: hub and far_wake_descent: accelerating converge it, not yet the defaults).  All but the last
+    # vortex cylinder beyond) instead of dropping particles at 8 revolutions; the root vortex drawn onto the
+    # axis and the prescribed particles descending as the slipstream accelerates (the plugin's defaults
+    # root_vortex: hub and far_wake_descent: accelerating), with which doubling the kept wake moves thrust,
+    # power and inflow by under 1 % (docs/llfw.md, "Hover convergence and validation").  All but the last
     # are the plugin's defaults.
     n_panels: 12                     # spanwise lifting-line panels
     azimuth_step: 10                 # degree, steady free-wake march

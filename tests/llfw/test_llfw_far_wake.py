@@ -176,6 +176,7 @@ def test_local_descent_continues_each_groups_free_descent():
     sim = FreeWakeSimulation.__new__(FreeWakeSimulation)
     sim.settings = settings
     sim.condition = SimpleNamespace(climb_speed=0.0, forward_speed=0.0, shaft_angle=0.0)
+    sim.time_step, sim._band_rate = rev / 36, None
     # 4 groups on 2 blades (tag = blade * 4 + group)
     age = np.array([3.2, 3.5, 3.9, 3.6, 3.95, 4.5, 6.0, 3.3, 4.2, 5.5, 2.0, 5.2, 3.4, 4.8]) * rev
     tag = np.array([0, 4, 0, 1, 5, 0, 1, 4, 5, 2, 6, 6, 3, 7])
@@ -236,6 +237,7 @@ def test_accelerating_descent_scales_each_groups_rate_with_depth():
     sim = FreeWakeSimulation.__new__(FreeWakeSimulation)
     sim.settings = settings
     sim.condition = SimpleNamespace(climb_speed=0.0, forward_speed=0.0, shaft_angle=0.0)
+    sim.time_step, sim._band_rate = rev / 36, None
     # groups 0, 1 on one blade; group 0: two hand-over particles (3.5, 4.5 rev) and one prescribed (7 rev);
     # group 1: only prescribed particles (6, 8 rev)
     age = np.array([3.5, 4.5, 7.0, 6.0, 8.0]) * rev
@@ -260,3 +262,49 @@ def test_accelerating_descent_scales_each_groups_rate_with_depth():
                       (1, free[1] * u[1, 2] + (1 - free[1]) * rate0[1]), (2, rate0[2]), (3, -2.0), (4, -2.0)):
         assert out[i, 2] == pytest.approx(expect, rel=1e-12)
     assert out[2, 2] < -0.8 * 1.35  # 1.5 R deep: 1.39 times the band's hand-over rate (0.3 R deep)
+
+
+def test_relaxed_descent_is_the_exponential_mean_of_the_hand_over_rates():
+    # far_wake_descent_relaxation.  Reference: the explicit-Euler exponential mean written out here,
+    # r_k = r_(k-1) + (dt / tau) (q_k - r_(k-1)), started from the first rate q_1 of each band; a band
+    # without particles in the hand-over keeps its mean; none ever: the slipstream's gamma / 2.
+    from types import SimpleNamespace
+
+    from rotorstab_llfw.free_wake_simulation import FreeWakeSimulation, WakeSettings
+    from rotorstab_llfw.wake import WakeState
+
+    rev = 0.06
+    dt, tau = rev / 36, 8 * rev
+    settings = WakeSettings(near_wake_age=rev, particle_max_age=20 * rev, panels_per_particle=1,
+                            particle_core_factor=1.0, particle_stretching=False, integration="heun",
+                            circulation_tolerance=1e-6, circulation_max_iterations=10, non_circulatory=False,
+                            far_wake_depth=2.0, far_wake_radius=0.78, free_age=4 * rev, far_wake_blend=rev,
+                            far_wake_descent="local", descent_relaxation_time=tau)
+    sim = FreeWakeSimulation.__new__(FreeWakeSimulation)
+    sim.settings = settings
+    sim.condition = SimpleNamespace(climb_speed=0.0, forward_speed=0.0, shaft_angle=0.0)
+    sim.time_step, sim._band_rate = dt, None
+    # three groups on one blade: group 0 one hand-over particle and one prescribed; group 1 a hand-over
+    # particle in the first step only; group 2 prescribed particles only
+    tag = np.array([0, 0, 1, 2])
+
+    def step(age, rate_0, rate_1):
+        wake = WakeState(nodes=np.zeros((1, 2, 4, 3)), gamma=np.zeros((1, 1, 3)), row_age=np.zeros(2),
+                         gamma_converted=np.zeros((1, 3)), particle_position=np.zeros((4, 3)),
+                         particle_alpha=np.zeros((4, 3)), particle_sigma=np.full(4, 0.1),
+                         particle_age=np.asarray(age) * rev, particle_tag=tag,
+                         far_wake=SimpleNamespace(strength=4.0))
+        u = np.zeros((4, 3))
+        u[:, 2] = [rate_0, 9.0, rate_1, 9.0]
+        _, blend = sim._particle_convection(wake)
+        blend(2 * u)  # a predictor call: the corrector's velocities are the step's
+        return blend(u)[:, 2]
+
+    w = dt / tau
+    out = step([3.5, 7.0, 3.6, 7.0], -1.0, -0.5)
+    np.testing.assert_allclose(out[[1, 3]], [-1.0, -2.0], rtol=1e-12)  # the first rates; gamma / 2
+    out = step([3.5, 7.0, 6.0, 7.0], -2.0, 9.0)
+    r0 = -1.0 + w * (-2.0 + 1.0)
+    np.testing.assert_allclose(out[[1, 2, 3]], [r0, -0.5, -2.0], rtol=1e-12)
+    out = step([3.5, 7.0, 6.0, 7.0], -2.0, 9.0)
+    np.testing.assert_allclose(out[1], r0 + w * (-2.0 - r0), rtol=1e-12)

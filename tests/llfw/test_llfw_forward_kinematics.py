@@ -91,7 +91,10 @@ _CLIMB_SIM_FZ = ["0x1.333d9fe55f918p-3", "0x1.745f3db511998p+2", "0x1.2d10ef3e79
 def test_hover_and_climb_as_before():
     rotor = Rotor.from_dict({"blades": 2, "hub_radius": 0.091, "blade_length": 0.8705, "chord": 0.0864,
                              "airfoil": "naca0012"})
-    plugin = LiftingLineFreeWake(n_panels=6, azimuth_step=30.0, steady_min_revolutions=3, steady_max_revolutions=4)
+    # the wake and the averaging of llfw 0.4.0 (root vortex free, slipstream descent, 2 revolutions), with
+    # which the values were recorded (the marching ran to its 4 revolutions then and does now)
+    plugin = LiftingLineFreeWake(n_panels=6, azimuth_step=30.0, steady_min_revolutions=3, steady_max_revolutions=4,
+                                 root_vortex="free", far_wake_descent="slipstream", steady_average_revolutions=2)
     omega = 1000 * np.pi / 30
     hover = plugin.steady(rotor, OperatingCondition(omega, np.radians(6.0)), SectionMotion.zeros(2, 6))
     np.testing.assert_allclose(hover.force.values[:, 2], [float.fromhex(h) for h in _HOVER_FZ], rtol=1e-12, atol=0)

@@ -101,6 +101,9 @@ class WakeSettings:
     #: ``gamma / 2`` for all; ``"local"``, per panel group the mean axial velocity of that group's free
     #: particles in their last free revolution (the free wake's own descent continued)
     far_wake_descent: str = "slipstream"
+    #: with the local or accelerating descent, the time constant (s) of the exponential mean of each band's
+    #: hand-over rate; 0: the rate of the step
+    descent_relaxation_time: float = 0.0
     #: forward flight (a skewed wake swept out of the disk): particles farther than this (m) from the hub centre
     #: are removed, downstream; None (hover, axial flight): no removal by distance
     removal_distance: float | None = None
@@ -240,6 +243,7 @@ class FreeWakeSimulation:
         #: that depth, followed at most one step per step (see :meth:`_follow_lattice_depth`)
         self.lattice_age = float(self.wake.row_age[-1]) if wake is not None else 0.0
         self._far_gamma: np.ndarray | None = None  # the circulation the far wake sees (see _far_wake)
+        self._band_rate: np.ndarray | None = None  # the relaxed hand-over descent rates (see _local_descent)
 
     # -- the AeroSimulation protocol -------------------------------------------
     def advance(self, time: float, motion: SectionMotion) -> SectionLoads:
@@ -397,6 +401,17 @@ class FreeWakeSimulation:
         The free wake's inboard sheet speeds up as it descends, and a rate
         held at its hand-over value left the prescribed inboard sheet too
         close to the disk by an amount that depended on the hand-over age.
+
+        The band's rate is relaxed: an exponential mean over
+        ``descent_relaxation_time`` of the hand-over's rates, as a prescribed
+        wake iterated to consistency with its own induced velocity is
+        under-relaxed.  Taken afresh every step, the rate moved the whole
+        prescribed column at once, the column's induced velocity fed back on
+        the hand-over, and the revolution-mean thrust oscillated by about 5 %
+        with a period of 10-15 revolutions, about twice the transit time to
+        the far-wake depth (Sharpe rotor, 6 deg; docs/llfw.md).  The mean
+        starts from the first rate of each band; a run started from a given
+        wake starts it afresh.
         """
         s = self.settings
         groups = wake.particle_groups
@@ -413,9 +428,19 @@ class FreeWakeSimulation:
             factor = np.where(count[group] > 0,
                               slipstream_acceleration(depth, band[group], s.far_wake_radius), 1.0)
 
+        previous = self._band_rate if self._band_rate is not None and self._band_rate.size == groups else None
+        weight = min(1.0, self.time_step / s.descent_relaxation_time) if s.descent_relaxation_time > 0 else 1.0
+
         def blend(u: np.ndarray) -> np.ndarray:
             w = np.bincount(group[window], weights=u[window, 2], minlength=groups)
-            rate = np.where(count > 0, w / np.maximum(count, 1), slipstream[2])
+            rate = np.where(count > 0, w / np.maximum(count, 1), np.nan)
+            if previous is not None:
+                relaxed = np.where(np.isfinite(previous), previous + weight * (rate - previous), rate)
+                rate = np.where(count > 0, relaxed, previous)
+            # the last call of a step (Heun's corrector) sets the mean the next step starts from
+            self._band_rate = rate
+            # a band without a rate yet (the start) descends at the tip vortices' speed
+            rate = np.where(np.isfinite(rate), rate, slipstream[2])
             descent = np.zeros((free.size, 3))
             descent[:, :2] = slipstream[:2]
             # no ascent of the prescribed wake

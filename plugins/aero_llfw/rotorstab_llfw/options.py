@@ -62,19 +62,26 @@ OPTIONS: dict[str, Any] = {
     "free_wake_blend_depth": {"type": "number", "exclusiveMinimum": 0, "default": 0.25,
                               "description": "depth over which particles are blended from free convection into "
                                              "the far-wake descent (rotor radii)"},
-    "root_vortex": {"type": "string", "enum": ["free", "hub"], "default": "free",
+    "root_vortex": {"type": "string", "enum": ["free", "hub"], "default": "hub",
                     "description": "with far_wake: cylinder, hub: the lattice's root vortex is drawn onto the rotor "
                                    "axis from root_merge_revolutions on (e-folding time a quarter of that) and the "
                                    "far-wake closure carries it on as a semi-infinite hub vortex (Joukowski); "
-                                   "free: left free (docs/llfw.md)"},
+                                   "free: left free (the default of llfw 0.4.0 and earlier; docs/llfw.md)"},
     "far_wake_descent": {"type": "string", "enum": ["slipstream", "local", "accelerating"],
-                         "default": "slipstream",
+                         "default": "accelerating",
                          "description": "with far_wake: cylinder, the descent of the particles past the free wake: "
-                                        "slipstream, the far wake's tip-vortex speed gamma/2 for all; local, per "
-                                        "panel group the mean descent of its free particles in their last free "
-                                        "revolution; accelerating, that descent growing below the group's "
-                                        "hand-over depth as the slipstream's axial velocity of momentum theory "
-                                        "(docs/llfw.md)"},
+                                        "slipstream, the far wake's tip-vortex speed gamma/2 for all (the default of "
+                                        "llfw 0.4.0 and earlier); local, per panel group the mean descent of its "
+                                        "free particles in their last free revolution; accelerating, that descent "
+                                        "growing below the group's hand-over depth as the slipstream's axial "
+                                        "velocity of momentum theory: "
+                                        "the kept wake converged (docs/llfw.md)"},
+    "far_wake_descent_relaxation": {"type": "number", "minimum": 0, "default": 8.0,
+                                    "description": "with far_wake_descent local or accelerating, the time constant "
+                                                   "of the exponential mean of each band's hand-over descent rate "
+                                                   "(revolutions; 0: the rate of the step): taken afresh, the "
+                                                   "hover thrust oscillated by about 5 % over 10-15 revolutions "
+                                                   "(docs/llfw.md)"},
     "root_merge_revolutions": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
                                "description": "with root_vortex: hub, the age at which the root vortex starts "
                                               "to be drawn onto the axis (revolutions)"},
@@ -100,7 +107,7 @@ OPTIONS: dict[str, Any] = {
                         "description": "apparent-mass (non-circulatory) loads in time marching"},
     "steady_min_revolutions": {"type": "number", "minimum": 0, "default": 6.0,
                                "description": "minimum revolutions of the steady (hover) marching from rest"},
-    "steady_max_revolutions": {"type": "number", "exclusiveMinimum": 0, "default": 40.0,
+    "steady_max_revolutions": {"type": "number", "exclusiveMinimum": 0, "default": 60.0,
                                "description": "maximum revolutions of the steady marching"},
     "steady_warm_revolutions": {"type": "number", "minimum": 0, "default": 2.0,
                                 "description": "with steady_warm_mode: march, minimum revolutions of the march "
@@ -114,11 +121,15 @@ OPTIONS: dict[str, Any] = {
                                         "circulation in that wake (strengths rescaled blade by blade, "
                                         "deterministic and smooth in the deformation, for the trim loop); 'march' "
                                         "marches the free wake again from it"},
-    "steady_average_revolutions": {"type": "integer", "minimum": 1, "default": 2,
+    "steady_average_revolutions": {"type": "integer", "minimum": 1, "default": 4,
                                    "description": "revolutions at the end of the marching the steady loads are "
-                                                  "averaged over (the free wake scatters by ~1 % per revolution)"},
-    "steady_tolerance": {"type": "number", "exclusiveMinimum": 0, "default": 2e-3,
-                         "description": "relative change of the revolution-mean thrust that ends the marching"},
+                                                  "averaged over, and the window of the stopping test (the free "
+                                                  "wake's revolution means scatter by ~1 %)"},
+    "steady_tolerance": {"type": "number", "exclusiveMinimum": 0, "default": 1e-2,
+                         "description": "relative change between the mean thrust of the last "
+                                        "steady_average_revolutions and of the as many before that ends the "
+                                        "marching, once the kept wake is complete and, from rest, renewed "
+                                        "(no particle shed before it was complete is left)"},
     "reference_subtraction": {"type": "boolean", "default": True,
                               "description": "simulation() also marches an unperturbed twin from the same wake and "
                                              "returns steady + (perturbed - twin) loads: removes the aperiodic "
@@ -172,6 +183,7 @@ def wake_settings(o: dict[str, Any], rotor: Rotor, condition: OperatingCondition
                         if o["root_vortex"] == "hub" and o["far_wake"] != "none" else None),
         root_merge_time=0.25 * float(o["root_merge_revolutions"]) * rev,
         far_wake_descent=str(o["far_wake_descent"]),
+        descent_relaxation_time=float(o["far_wake_descent_relaxation"]) * rev,
     )
 
 

@@ -60,7 +60,7 @@ class LiftingLineFreeWake(AerodynamicFidelity):
     """Lifting line on the quarter chord with a free vortex-lattice / vortex-particle wake."""
 
     name: ClassVar[str] = "llfw"
-    version: ClassVar[str] = "0.4.0"
+    version: ClassVar[str] = "0.5.0"
     options_schema: ClassVar[dict[str, Any]] = {
         "type": "object",
         "additionalProperties": False,

@@ -24,7 +24,7 @@ from .free_wake_simulation import FreeWakeSimulation
 from .reference_run import ReferenceRun
 from .wake import WakeState
 
-__all__ = ["SteadyState", "SteadyStates", "PeriodicMarch", "march_to_periodic", "wake_complete"]
+__all__ = ["SteadyState", "SteadyStates", "PeriodicMarch", "march_to_periodic", "wake_complete", "renewed"]
 
 #: Marched free wakes kept per plugin instance: the undeformed blade's periodic state of the latest
 #: rotors and conditions (a worker may take the steps of several cases in turn).
@@ -90,7 +90,7 @@ class PeriodicMarch:
         Force (N/m), moment (N m/m), circulation (m^2/s), angle of attack (rad), induced velocity (m/s)
         and lift coefficient (1), averaged over the last revolutions and the blades.
     converged : bool
-        The revolution-mean thrust settled to ``steady_tolerance``.
+        The window-mean thrust settled to ``steady_tolerance`` (with the wake complete and renewed).
     revolutions : float
         Revolutions marched.
     thrust_history : list of float
@@ -108,25 +108,42 @@ def wake_complete(sim: FreeWakeSimulation) -> bool:
     return sim.settings.far_wake_depth is None or sim.wake_reached_depth or sim.particles_aged_out
 
 
+def renewed(sim: FreeWakeSimulation, since: float) -> bool:
+    """Every particle of the kept wake was shed from the blades after the time ``since`` (s)."""
+    ages = sim.wake.particle_age
+    return ages.size == 0 or sim.time - float(ages.max()) >= since
+
+
 def march_to_periodic(sim: FreeWakeSimulation, static: SectionMotion, n_blade: int, omega: float, dt: float,
                       min_revs: float, from_rest: bool, o: dict[str, Any]) -> PeriodicMarch:
     """March ``sim`` with the blades held at ``static`` until the revolution-mean thrust settles.
 
-    The marching stops when the thrust averaged over one revolution changes
-    by less than ``steady_tolerance`` (relative) from the previous
-    revolution, after ``min_revs`` revolutions and with the wake complete,
-    or at ``steady_max_revolutions``.  ``omega`` (rad/s) and ``dt`` (s) give
-    the steps of a revolution; ``from_rest`` marks an impulsive start, whose
-    starting vortex is removed with ``steady_remove_starting_vortex``.
+    The marching stops when the mean thrust of the last
+    ``steady_average_revolutions`` revolutions differs by less than
+    ``steady_tolerance`` (relative) from the mean of the as many before,
+    after ``min_revs`` revolutions, with the wake complete and, from rest,
+    *renewed*: every particle kept was shed after the wake first became
+    complete, so that no vorticity of the build-up is left (in it the
+    shed circulation and the wake's descent are not yet the periodic
+    state's; at 3 deg the Sharpe rotor's revolution means dipped by 20 %
+    and recovered only after the first-shed particles had left, 20 to 40
+    revolutions on; docs/llfw.md); or at ``steady_max_revolutions``.
+    Window means, not single revolutions: a free wake's revolution means
+    scatter by about 1 %, and two of them agreed by chance inside the
+    build-up.  ``omega`` (rad/s) and ``dt`` (s) give the steps of a
+    revolution; ``from_rest`` marks an impulsive start, whose starting
+    vortex is removed with ``steady_remove_starting_vortex``.
     """
     steps_rev = max(int(round(2.0 * np.pi / omega / dt)), 1)
     max_revs = float(o["steady_max_revolutions"])
     geom = sim.geom
     thrust_rev: list[float] = []
     rev_means: list[list[np.ndarray]] = []
+    window = max(int(o["steady_average_revolutions"]), 1)
     acc = None
     step = 0
     converged = False
+    complete_time = None  # when the kept wake first became complete
     while True:
         step += 1
         res = sim.step(static, dt)
@@ -144,14 +161,17 @@ def march_to_periodic(sim: FreeWakeSimulation, static: SectionMotion, n_blade: i
             rev_means.append(mean)
             thrust_rev.append(float(n_blade * np.mean(mean[0][..., 2] @ geom.width)))
             revs = step / steps_rev
-            if len(thrust_rev) >= 2 and revs >= min_revs and wake_complete(sim):
-                change = abs(thrust_rev[-1] - thrust_rev[-2]) / max(abs(thrust_rev[-1]), 1e-12)
-                if change <= float(o["steady_tolerance"]):
+            if complete_time is None and wake_complete(sim):
+                complete_time = sim.time
+            if len(thrust_rev) >= 2 * window and revs >= min_revs and complete_time is not None and (
+                    not from_rest or renewed(sim, complete_time)):
+                last, before = np.mean(thrust_rev[-window:]), np.mean(thrust_rev[-2 * window:-window])
+                if abs(last - before) <= float(o["steady_tolerance"]) * max(abs(last), 1e-12):
                     converged = True
                     break
             if revs >= max_revs:
                 break
-    last = rev_means[-max(int(o["steady_average_revolutions"]), 1):]
+    last = rev_means[-window:]
     mean = [sum(parts) / len(last) for parts in zip(*last, strict=True)]
     fields = tuple(a.mean(axis=0) for a in mean)
     return PeriodicMarch(fields=fields, converged=converged, revolutions=float(step / steps_rev),
