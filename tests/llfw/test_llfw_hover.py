@@ -254,7 +254,8 @@ def test_converged_in_the_kept_wake_length(treatment):
     # lattice depth and its backstop age, the free age, the far-wake cut depth, the particle age) changes
     # thrust and power by less than 1.5 % and the inflow over 0.2 < r/R < 0.95 by less than 3 % of v_h in
     # RMS; both marched as KEPT_WAKE_MEASURE says.  Measured with the defaults (llfw 0.5.0,
-    # workflows/llfw_hover_convergence.py --average 16 with 60 revolutions, docs/llfw.md): MEASURED_050;
+    # workflows/llfw_hover_convergence.py --average 16 with 60 revolutions, docs/llfw.md): 95.31 ->
+    # 94.57 N (-0.77 %, standard error of the difference 1.15 %), power -0.22 %, RMS inflow 0.46 %;
     # llfw 0.4.0 with its options root_vortex: hub, far_wake_descent: accelerating, no relaxation: 94.40 ->
     # 94.52 N (+0.12 %, standard error of the difference 0.66 %), power -0.48 %.  (llfw 0.3.0, wake cut by
     # age, moved the 6 degree thrust by 9 % from 4 to 8 revolutions.)
