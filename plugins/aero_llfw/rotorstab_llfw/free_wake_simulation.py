@@ -407,7 +407,7 @@ class FreeWakeSimulation:
         wake iterated to consistency with its own induced velocity is
         under-relaxed.  Taken afresh every step, the rate moved the whole
         prescribed column at once, the column's induced velocity fed back on
-        the hand-over, and the revolution-mean thrust oscillated by about 5 %
+        the hand-over, and the revolution-mean thrust oscillated by about 6 %
         with a period of 10-15 revolutions, about twice the transit time to
         the far-wake depth (Sharpe rotor, 6 deg; docs/llfw.md).  The mean
         starts from the first rate of each band; a run started from a given

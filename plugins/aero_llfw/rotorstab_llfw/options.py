@@ -80,7 +80,7 @@ OPTIONS: dict[str, Any] = {
                                     "description": "with far_wake_descent local or accelerating, the time constant "
                                                    "of the exponential mean of each band's hand-over descent rate "
                                                    "(revolutions; 0: the rate of the step): taken afresh, the "
-                                                   "hover thrust oscillated by about 5 % over 10-15 revolutions "
+                                                   "hover thrust oscillated by about 6 % over 10-15 revolutions "
                                                    "(docs/llfw.md)"},
     "root_merge_revolutions": {"type": "number", "exclusiveMinimum": 0, "default": 1.0,
                                "description": "with root_vortex: hub, the age at which the root vortex starts "

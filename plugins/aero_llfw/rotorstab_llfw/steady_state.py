@@ -125,9 +125,9 @@ def march_to_periodic(sim: FreeWakeSimulation, static: SectionMotion, n_blade: i
     *renewed*: every particle kept was shed after the wake first became
     complete, so that no vorticity of the build-up is left (in it the
     shed circulation and the wake's descent are not yet the periodic
-    state's; at 3 deg the Sharpe rotor's revolution means dipped by 20 %
-    and recovered only after the first-shed particles had left, 20 to 40
-    revolutions on; docs/llfw.md); or at ``steady_max_revolutions``.
+    state's; at 3 deg the Sharpe rotor's revolution means dipped by 20 to
+    40 % and recovered only after the first-shed particles had left, 20 to
+    40 revolutions on; docs/llfw.md); or at ``steady_max_revolutions``.
     Window means, not single revolutions: a free wake's revolution means
     scatter by about 1 %, and two of them agreed by chance inside the
     build-up.  ``omega`` (rad/s) and ``dt`` (s) give the steps of a
