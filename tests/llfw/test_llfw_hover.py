@@ -70,7 +70,7 @@ def test_thrust_and_inflow_vs_bem(hover):
     # 3.2), which knows the two models by their inflow alone.  Issue 13, item 2: thrust within 5 % of BEM,
     # or the difference explained by the inflow distributions.  Measured (llfw 0.5.0, 12 panels, 15 deg,
     # 6 deg): 97.38 N against BEM's 102.25 N (-4.8 %); strip theory with each model's own inflow 98.17 and
-    # 103.42 N (0.8 and 1.1 % above the models' loads: the lifting line's and BEM's own load discretisation);
+    # 103.42 N (0.8 and 1.1 % above the models' loads: the two models' own load formulations);
     # with the free wake's inflow on BEM's strips the thrust ratio 0.9520 against the models' 0.9524.
     from references.blade_element import blade_element_thrust
     from rotorstab.airfoil import load_polar
